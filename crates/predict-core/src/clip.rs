@@ -1,0 +1,270 @@
+//! A baked locomotion clip: what prediction needs from one animation (SPEC §2).
+//!
+//! The bone curves are positions *relative to the root bone*, in root space (+Z forward, +X
+//! left, +Y up), sampled from the raw, un-IK'd animation.
+
+use alloc::string::String;
+use alloc::vec::Vec;
+use core::fmt;
+
+use glam::Vec3;
+
+use crate::curve::Vec3Curve;
+use crate::phase::{PhaseCurves, SyncMarker};
+
+/// The clip schema this build reads and writes. Bumped when the layout changes.
+pub const CLIP_SCHEMA_VERSION: u32 = 1;
+
+/// A locomotion gait.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Gait {
+    /// Standing.
+    Idle,
+    /// Walking.
+    #[default]
+    Walk,
+    /// Running.
+    Run,
+    /// Sprinting or dashing.
+    Sprint,
+}
+
+impl Gait {
+    /// The gait's name as used in folder names (`Walk`, `Run`, …).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Idle => "Idle",
+            Self::Walk => "Walk",
+            Self::Run => "Run",
+            Self::Sprint => "Sprint",
+        }
+    }
+}
+
+/// One of the six directional clips of a locomotion blend space.
+///
+/// `LF`/`RF` strafe left/right with the hips facing forward, `LB`/`RB` with them facing back (as in
+/// ALS's six-direction blend).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Direction {
+    /// Forward.
+    F,
+    /// Backward.
+    B,
+    /// Left, hips forward.
+    LF,
+    /// Right, hips forward.
+    RF,
+    /// Left, hips backward.
+    LB,
+    /// Right, hips backward.
+    RB,
+}
+
+impl Direction {
+    /// All six directions, in the order of [`DirectionWeights`](crate::blend::DirectionWeights).
+    pub const ALL: [Self; 6] = [Self::F, Self::B, Self::LF, Self::RF, Self::LB, Self::RB];
+
+    /// The suffix used in folder names: `F`, `B`, `LF`, `RF`, `LB`, `RB`.
+    #[must_use]
+    pub const fn suffix(self) -> &'static str {
+        match self {
+            Self::F => "F",
+            Self::B => "B",
+            Self::LF => "LF",
+            Self::RF => "RF",
+            Self::LB => "LB",
+            Self::RB => "RB",
+        }
+    }
+
+    /// Index into [`Direction::ALL`].
+    #[must_use]
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Parses a suffix, case-insensitively; `L` and `R` are accepted for `LF` and `RF` (SPEC §2.3).
+    #[must_use]
+    pub fn parse(s: &str) -> Option<Self> {
+        let up = |a: &str| s.eq_ignore_ascii_case(a);
+        Some(if up("F") {
+            Self::F
+        } else if up("B") {
+            Self::B
+        } else if up("LF") || up("L") {
+            Self::LF
+        } else if up("RF") || up("R") {
+            Self::RF
+        } else if up("LB") {
+            Self::LB
+        } else if up("RB") {
+            Self::RB
+        } else {
+            return None;
+        })
+    }
+}
+
+impl fmt::Display for Direction {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.suffix())
+    }
+}
+
+/// The root-relative curves of one foot.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct FootCurves {
+    /// Ankle (`Foot`/`Ankle` joint) position relative to the root, root space, metres.
+    pub ankle_root_space: Vec3Curve,
+    /// Toe (`Toes`/`Ball` joint) position relative to the root, root space, metres.
+    pub toe_root_space: Vec3Curve,
+}
+
+/// A baked clip. Build it with public fields, then [`validate`](Self::validate) it.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Clip {
+    /// Layout version; [`CLIP_SCHEMA_VERSION`] for clips this build writes.
+    pub schema_version: u32,
+    /// The source clip's name.
+    pub name: String,
+    /// Gait of the clip.
+    pub gait: Gait,
+    /// Direction of the clip.
+    pub direction: Direction,
+    /// When each foot lifts and lands; its length is the clip's length.
+    pub phases: PhaseCurves,
+    /// Per foot, in the order of `phases`: ankle and toe curves.
+    pub feet: Vec<FootCurves>,
+    /// Sync markers, if the source has them.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub sync_markers: Vec<SyncMarker>,
+    /// The clip's mean root velocity in root space, metres per second (root motion).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub root_velocity: Vec3,
+}
+
+/// Why a clip is not usable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClipError {
+    /// The clip was written by a newer or unknown schema.
+    SchemaVersion {
+        /// Version found.
+        found: u32,
+    },
+    /// The phases and the foot curves disagree on the number of feet.
+    FootCount {
+        /// Feet in the phases.
+        phases: usize,
+        /// Feet with curves.
+        curves: usize,
+    },
+    /// A sync marker names a foot the clip does not have, or its time is outside the clip.
+    BadMarker {
+        /// Index of the marker.
+        marker: usize,
+    },
+    /// The root velocity is not finite.
+    NonFiniteRootVelocity,
+}
+
+impl fmt::Display for ClipError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::SchemaVersion { found } => {
+                write!(f, "clip schema version {found} is not supported (this build reads {CLIP_SCHEMA_VERSION})")
+            }
+            Self::FootCount { phases, curves } => {
+                write!(f, "phases have {phases} feet but foot curves are given for {curves}")
+            }
+            Self::BadMarker { marker } => write!(f, "sync marker {marker} names no foot or lies outside the clip"),
+            Self::NonFiniteRootVelocity => f.write_str("root velocity is not finite"),
+        }
+    }
+}
+
+impl core::error::Error for ClipError {}
+
+impl Clip {
+    /// Checks what the field types cannot: schema version, foot counts, markers, root velocity.
+    ///
+    /// # Errors
+    /// The first [`ClipError`] found.
+    pub fn validate(&self) -> Result<(), ClipError> {
+        if self.schema_version != CLIP_SCHEMA_VERSION {
+            return Err(ClipError::SchemaVersion { found: self.schema_version });
+        }
+        if self.feet.len() != self.phases.foot_count() {
+            return Err(ClipError::FootCount { phases: self.phases.foot_count(), curves: self.feet.len() });
+        }
+        let length = self.length();
+        if let Some(marker) = self
+            .sync_markers
+            .iter()
+            .position(|m| m.foot >= self.feet.len() || !(m.time >= 0.0 && m.time <= length))
+        {
+            return Err(ClipError::BadMarker { marker });
+        }
+        if !self.root_velocity.is_finite() {
+            return Err(ClipError::NonFiniteRootVelocity);
+        }
+        Ok(())
+    }
+
+    /// Clip length, seconds.
+    #[must_use]
+    pub fn length(&self) -> f32 {
+        self.phases.length()
+    }
+
+    /// Number of feet.
+    #[must_use]
+    pub fn foot_count(&self) -> usize {
+        self.feet.len()
+    }
+
+    /// Ankle of `foot` relative to the root at clip time `time` (looping clips wrap, others clamp).
+    ///
+    /// # Panics
+    /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[must_use]
+    pub fn ankle_root_space(&self, foot: usize, time: f32) -> Vec3 {
+        self.sample(&self.feet[foot].ankle_root_space, time)
+    }
+
+    /// Toe of `foot` relative to the root at clip time `time`.
+    ///
+    /// # Panics
+    /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[must_use]
+    pub fn toe_root_space(&self, foot: usize, time: f32) -> Vec3 {
+        self.sample(&self.feet[foot].toe_root_space, time)
+    }
+
+    fn sample(&self, curve: &Vec3Curve, time: f32) -> Vec3 {
+        if self.phases.is_looping() { curve.sample_looping(time) } else { curve.sample_clamped(time) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn direction_parse_accepts_short_forms() {
+        assert_eq!(Direction::parse("l"), Some(Direction::LF));
+        assert_eq!(Direction::parse("R"), Some(Direction::RF));
+        assert_eq!(Direction::parse("rb"), Some(Direction::RB));
+        assert_eq!(Direction::parse("X"), None);
+        for d in Direction::ALL {
+            assert_eq!(Direction::parse(d.suffix()), Some(d));
+            assert_eq!(Direction::ALL[d.index()], d);
+        }
+    }
+}

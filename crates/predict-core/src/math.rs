@@ -1,0 +1,72 @@
+//! The one place that picks float functions: `std` when it is there, `libm` otherwise.
+//!
+//! The rest of the crate calls these, so a `no_std` build never reaches for `std`.
+
+#[cfg(feature = "std")]
+#[allow(dead_code)]
+mod imp {
+    #[inline]
+    pub(crate) fn floor(x: f32) -> f32 {
+        x.floor()
+    }
+    #[inline]
+    pub(crate) fn sqrt(x: f32) -> f32 {
+        x.sqrt()
+    }
+    #[inline]
+    pub(crate) fn sin(x: f32) -> f32 {
+        x.sin()
+    }
+    #[inline]
+    pub(crate) fn cos(x: f32) -> f32 {
+        x.cos()
+    }
+    #[inline]
+    pub(crate) fn atan2(y: f32, x: f32) -> f32 {
+        y.atan2(x)
+    }
+    #[inline]
+    pub(crate) fn exp(x: f32) -> f32 {
+        x.exp()
+    }
+}
+
+#[cfg(not(feature = "std"))]
+#[allow(dead_code)]
+mod imp {
+    #[inline]
+    pub(crate) fn floor(x: f32) -> f32 {
+        libm::floorf(x)
+    }
+    #[inline]
+    pub(crate) fn sqrt(x: f32) -> f32 {
+        libm::sqrtf(x)
+    }
+    #[inline]
+    pub(crate) fn sin(x: f32) -> f32 {
+        libm::sinf(x)
+    }
+    #[inline]
+    pub(crate) fn cos(x: f32) -> f32 {
+        libm::cosf(x)
+    }
+    #[inline]
+    pub(crate) fn atan2(y: f32, x: f32) -> f32 {
+        libm::atan2f(y, x)
+    }
+    #[inline]
+    pub(crate) fn exp(x: f32) -> f32 {
+        libm::expf(x)
+    }
+}
+
+#[allow(unused_imports, dead_code)]
+pub(crate) use imp::{atan2, cos, exp, floor, sin, sqrt};
+
+/// `x` wrapped into `[0, period)`. For valid results `period` must be positive and finite.
+#[inline]
+pub(crate) fn wrap(x: f32, period: f32) -> f32 {
+    let r = x - period * floor(x / period);
+    // Rounding can give exactly `period` for tiny negative `x`.
+    if r >= period || r < 0.0 { 0.0 } else { r }
+}
