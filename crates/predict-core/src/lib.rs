@@ -51,5 +51,6 @@ pub mod clip;
 pub mod config;
 pub mod curve;
 pub mod phase;
+pub mod terrain;
 
 pub use glam;

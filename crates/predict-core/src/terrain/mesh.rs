@@ -1,0 +1,167 @@
+//! Triangle storage and prepared queries shared by the BVH and the brute-force terrain.
+
+use alloc::vec::Vec;
+
+use glam::{Mat3, Vec3};
+
+use super::TerrainError;
+use super::narrow::{self, LocalHit, Tri};
+use super::query::{BoxSweep, Ray, RayHit, is_vertical};
+
+/// Vertices and counter-clockwise triangles, validated.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Mesh {
+    pub(crate) vertices: Vec<Vec3>,
+    pub(crate) triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Validates the input and drops degenerate triangles; returns how many were dropped.
+    pub(crate) fn new(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<(Self, usize), TerrainError> {
+        if vertices.len() > u32::MAX as usize || triangles.len() > u32::MAX as usize {
+            return Err(TerrainError::TooLarge);
+        }
+        if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
+            return Err(TerrainError::NonFiniteVertex { index });
+        }
+        let mut kept = Vec::with_capacity(triangles.len());
+        let mut skipped = 0;
+        for (i, t) in triangles.iter().enumerate() {
+            if t.iter().any(|&v| v as usize >= vertices.len()) {
+                return Err(TerrainError::IndexOutOfRange { triangle: i });
+            }
+            let [a, b, c] = t.map(|v| vertices[v as usize]);
+            let n = (b - a).cross(c - a);
+            if n.length_squared() > 0.0 && n.is_finite() {
+                kept.push(*t);
+            } else {
+                skipped += 1;
+            }
+        }
+        Ok((Self { vertices, triangles: kept }, skipped))
+    }
+
+    #[inline]
+    pub(crate) fn triangle(&self, i: usize) -> [Vec3; 3] {
+        self.triangles[i].map(|v| self.vertices[v as usize])
+    }
+}
+
+/// A validated box sweep, ready to test nodes and triangles.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PreparedSweep {
+    pub(crate) origin: Vec3,
+    dir: Vec3,
+    inv_dir: Vec3,
+    pub(crate) max_distance: f32,
+    basis: Mat3,
+    half: Vec3,
+    /// Half extents of the box's world AABB.
+    aabb_half: Vec3,
+    vertical: bool,
+}
+
+impl PreparedSweep {
+    pub(crate) fn new(sweep: &BoxSweep) -> Result<Self, TerrainError> {
+        let dir = sweep.validated()?;
+        let basis = sweep.basis();
+        let abs = Mat3::from_cols(basis.x_axis.abs(), basis.y_axis.abs(), basis.z_axis.abs());
+        let aabb_half = abs * sweep.half_extents;
+        Ok(Self {
+            origin: sweep.center,
+            dir,
+            inv_dir: dir.recip(),
+            max_distance: sweep.max_distance,
+            basis,
+            half: sweep.half_extents,
+            aabb_half,
+            vertical: is_vertical(&basis, dir),
+        })
+    }
+
+    /// Entry distance of the box's AABB into a node's bounds within `[0, limit]`, if any.
+    #[inline]
+    pub(crate) fn enter(&self, min: Vec3, max: Vec3, limit: f32) -> Option<f32> {
+        // A hair of slack keeps the test conservative after subtracting the origin.
+        let grow = self.aabb_half + Vec3::splat(1e-4);
+        slab(min - self.origin - grow, max - self.origin + grow, self.dir, self.inv_dir, limit)
+    }
+
+    /// The narrow phase against one triangle (world-space corners).
+    #[inline]
+    pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
+        let t: Tri = corners.map(|c| c - self.origin);
+        if self.vertical {
+            // Footprint reject before clipping.
+            let (lo, hi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+            let h = self.aabb_half;
+            if lo.x > h.x || hi.x < -h.x || lo.z > h.z || hi.z < -h.z || hi.y < -h.y - limit {
+                return None;
+            }
+            narrow::sweep_down_tri(&t, self.basis.x_axis, self.basis.z_axis, self.half, limit)
+        } else {
+            narrow::sweep_box_tri(&t, &self.basis, self.half, self.dir, limit)
+        }
+    }
+}
+
+/// A validated ray.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PreparedRay {
+    origin: Vec3,
+    dir: Vec3,
+    inv_dir: Vec3,
+    pub(crate) max_distance: f32,
+}
+
+impl PreparedRay {
+    pub(crate) fn new(ray: &Ray) -> Result<Self, TerrainError> {
+        let dir = ray.validated()?;
+        Ok(Self { origin: ray.origin, dir, inv_dir: dir.recip(), max_distance: ray.max_distance })
+    }
+
+    #[inline]
+    pub(crate) fn enter(&self, min: Vec3, max: Vec3, limit: f32) -> Option<f32> {
+        let grow = Vec3::splat(1e-4);
+        slab(min - self.origin - grow, max - self.origin + grow, self.dir, self.inv_dir, limit)
+    }
+
+    #[inline]
+    pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<(f32, bool)> {
+        narrow::ray_tri(&corners.map(|c| c - self.origin), self.dir, limit)
+    }
+
+    pub(crate) fn hit(&self, mesh: &Mesh, distance: f32, back_face: bool, triangle: u32) -> RayHit {
+        let n = narrow::face_normal(&mesh.triangle(triangle as usize)).normalize_or(Vec3::Y);
+        RayHit {
+            distance,
+            point: self.origin + self.dir * distance,
+            normal: if back_face { -n } else { n },
+            triangle,
+            back_face,
+        }
+    }
+}
+
+/// Entry distance of a ray from the origin along `dir` into the box `[lo, hi]` within `[0, limit]`.
+#[inline]
+fn slab(lo: Vec3, hi: Vec3, dir: Vec3, inv: Vec3, limit: f32) -> Option<f32> {
+    let mut t0 = 0.0f32;
+    let mut t1 = limit;
+    for axis in 0..3 {
+        if dir[axis] == 0.0 {
+            if lo[axis] > 0.0 || hi[axis] < 0.0 {
+                return None;
+            }
+            continue;
+        }
+        let a = lo[axis] * inv[axis];
+        let b = hi[axis] * inv[axis];
+        t0 = t0.max(a.min(b));
+        t1 = t1.min(a.max(b));
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some(t0)
+}

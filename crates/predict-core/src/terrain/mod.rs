@@ -1,0 +1,110 @@
+//! Terrain queries: exact box sweeps, rays and batched vertical profiles over static triangles.
+//!
+//! [`TriangleTerrain`] holds indexed triangles and a flat BVH (built with `obvhs` when that
+//! feature is on); its traversal is this crate's own `no_std` code, nearest-first with a shrinking
+//! interval. [`BruteForceTerrain`] answers the same queries by testing every triangle: the oracle.
+//!
+//! Narrow phases are exact: a vertical sweep of a yaw-rotated box clips each triangle to the
+//! box's footprint; any other sweep runs a separating-axis continuous test (13 axes).
+//!
+//! ```
+//! use predict_core::glam::Vec3;
+//! use predict_core::terrain::{BoxSweep, Terrain, TriangleTerrain};
+//!
+//! // A 10 m square of flat ground at y = 0.
+//! let vertices = vec![Vec3::new(-5.0, 0.0, -5.0), Vec3::new(-5.0, 0.0, 5.0), Vec3::new(5.0, 0.0, 5.0), Vec3::new(5.0, 0.0, -5.0)];
+//! let terrain = TriangleTerrain::new(vertices, vec![[0, 1, 2], [0, 2, 3]])?;
+//! // A foot box 0.12 × 0.1 × 0.26 m, yawed 30°, from 0.5 m up, 1 m down.
+//! let sweep = BoxSweep::vertical(Vec3::new(1.0, 0.5, 2.0), Vec3::new(0.06, 0.05, 0.13), 0.52, 1.0);
+//! let hit = terrain.sweep_box(&sweep)?.expect("the ground is under the box");
+//! assert!((hit.time_of_impact - 0.45).abs() < 1e-5);
+//! assert!(hit.status.is_clear());
+//! # Ok::<(), predict_core::terrain::TerrainError>(())
+//! ```
+
+mod brute;
+#[cfg(feature = "gltf")]
+mod gltf_load;
+mod bvh;
+mod mesh;
+mod narrow;
+mod query;
+
+use core::fmt;
+
+pub use brute::BruteForceTerrain;
+pub use bvh::TriangleTerrain;
+#[cfg(feature = "gltf")]
+pub use gltf_load::{GltfTerrainError, gltf_triangles, load_gltf_terrain};
+pub use query::{BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, ProfileQuery, Ray, RayHit, SweepHit};
+
+/// Static triangle terrain that answers the predictor's queries.
+pub trait Terrain {
+    /// The first contact of a box moving along a direction, or `Ok(None)` if it touches nothing
+    /// within the sweep's distance.
+    ///
+    /// # Errors
+    /// [`TerrainError`] for a query with non-finite numbers, a negative size or a zero direction.
+    fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError>;
+
+    /// The first triangle a ray meets within its length (both faces count).
+    ///
+    /// # Errors
+    /// [`TerrainError`] for a ray with non-finite numbers or a zero direction.
+    fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError>;
+
+    /// The downward sweeps of `query.count` foot boxes spaced evenly from `query.start` to
+    /// `query.end` (both included), in one traversal; hit `i` goes to `out[i]`.
+    ///
+    /// # Errors
+    /// [`TerrainError`] for a bad query, or `out` shorter than `query.count`.
+    fn profile(&self, query: &ProfileQuery, out: &mut [Option<SweepHit>]) -> Result<(), TerrainError>;
+}
+
+/// Why a terrain or a query was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TerrainError {
+    /// Vertex `index` has a NaN or infinite coordinate.
+    NonFiniteVertex {
+        /// Index of the vertex.
+        index: usize,
+    },
+    /// Triangle `triangle` refers to a vertex that does not exist.
+    IndexOutOfRange {
+        /// Index of the triangle.
+        triangle: usize,
+    },
+    /// More triangles or vertices than a `u32` can index.
+    TooLarge,
+    /// A query field is NaN or infinite; the field is named.
+    NonFiniteQuery(&'static str),
+    /// A query size or distance is negative; the field is named.
+    NegativeQuery(&'static str),
+    /// A query direction is zero.
+    ZeroDirection,
+    /// A profile asks for more samples than [`MAX_PROFILE_SAMPLES`] or than `out` holds.
+    TooManySamples {
+        /// Samples asked for.
+        count: usize,
+        /// Samples that fit.
+        capacity: usize,
+    },
+}
+
+impl fmt::Display for TerrainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::NonFiniteVertex { index } => write!(f, "terrain vertex {index} is not finite"),
+            Self::IndexOutOfRange { triangle } => write!(f, "terrain triangle {triangle} indexes a missing vertex"),
+            Self::TooLarge => f.write_str("terrain has more vertices or triangles than a u32 indexes"),
+            Self::NonFiniteQuery(field) => write!(f, "query field `{field}` is not finite"),
+            Self::NegativeQuery(field) => write!(f, "query field `{field}` is negative"),
+            Self::ZeroDirection => f.write_str("query direction is zero"),
+            Self::TooManySamples { count, capacity } => {
+                write!(f, "profile asks for {count} samples, {capacity} fit")
+            }
+        }
+    }
+}
+
+impl core::error::Error for TerrainError {}

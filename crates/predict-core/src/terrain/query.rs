@@ -1,0 +1,217 @@
+//! Query and hit types shared by every terrain.
+
+use glam::{Mat3, Quat, Vec3};
+
+use super::TerrainError;
+use super::narrow::LocalHit;
+
+/// Most boxes one [`ProfileQuery`] may sweep.
+pub const MAX_PROFILE_SAMPLES: usize = 32;
+
+/// An oriented box moving along a direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxSweep {
+    /// Box centre at the start, world space.
+    pub center: Vec3,
+    /// Half extents along the box's own x, y, z axes, metres.
+    pub half_extents: Vec3,
+    /// Box orientation, world space.
+    pub rotation: Quat,
+    /// Direction of motion, world space; normalised by the query.
+    pub direction: Vec3,
+    /// Farthest distance travelled, metres.
+    pub max_distance: f32,
+}
+
+impl BoxSweep {
+    /// A box turned by `yaw` radians about +Y, moving straight down (−Y) for `max_distance`.
+    /// These sweeps take the exact clipping narrow phase.
+    #[must_use]
+    pub fn vertical(center: Vec3, half_extents: Vec3, yaw: f32, max_distance: f32) -> Self {
+        Self { center, half_extents, rotation: Quat::from_rotation_y(yaw), direction: Vec3::NEG_Y, max_distance }
+    }
+
+    /// Checks every field and returns the unit direction.
+    pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
+        finite3(self.center, "center")?;
+        finite3(self.half_extents, "half_extents")?;
+        if !self.rotation.is_finite() {
+            return Err(TerrainError::NonFiniteQuery("rotation"));
+        }
+        finite3(self.direction, "direction")?;
+        if !self.max_distance.is_finite() {
+            return Err(TerrainError::NonFiniteQuery("max_distance"));
+        }
+        if self.half_extents.min_element() < 0.0 {
+            return Err(TerrainError::NegativeQuery("half_extents"));
+        }
+        if self.max_distance < 0.0 {
+            return Err(TerrainError::NegativeQuery("max_distance"));
+        }
+        self.direction.try_normalize().ok_or(TerrainError::ZeroDirection)
+    }
+
+    /// The box's world rotation as a matrix whose columns are its unit axes.
+    pub(crate) fn basis(&self) -> Mat3 {
+        Mat3::from_quat(self.rotation.normalize())
+    }
+}
+
+/// Whether a sweep is a yaw-only box moving straight down: the clipping narrow phase applies.
+pub(crate) fn is_vertical(basis: &Mat3, dir: Vec3) -> bool {
+    dir == Vec3::NEG_Y && (basis.y_axis - Vec3::Y).length_squared() < 1e-12
+}
+
+/// A ray: an origin, a direction and a length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ray {
+    /// Start point, world space.
+    pub origin: Vec3,
+    /// Direction, world space; normalised by the query.
+    pub direction: Vec3,
+    /// Length of the ray, metres.
+    pub max_distance: f32,
+}
+
+impl Ray {
+    /// A ray from `origin` along `direction` for `max_distance` metres.
+    #[must_use]
+    pub fn new(origin: Vec3, direction: Vec3, max_distance: f32) -> Self {
+        Self { origin, direction, max_distance }
+    }
+
+    pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
+        finite3(self.origin, "origin")?;
+        finite3(self.direction, "direction")?;
+        if !self.max_distance.is_finite() {
+            return Err(TerrainError::NonFiniteQuery("max_distance"));
+        }
+        if self.max_distance < 0.0 {
+            return Err(TerrainError::NegativeQuery("max_distance"));
+        }
+        self.direction.try_normalize().ok_or(TerrainError::ZeroDirection)
+    }
+}
+
+/// Foot boxes swept straight down at evenly spaced points of a segment (SPEC §4 step 3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileQuery {
+    /// Centre of the first box at the start of its sweep, world space.
+    pub start: Vec3,
+    /// Centre of the last box at the start of its sweep, world space.
+    pub end: Vec3,
+    /// Number of boxes, at most [`MAX_PROFILE_SAMPLES`]; one box sits at `start`.
+    pub count: usize,
+    /// Half extents of each box along its own x, y, z, metres.
+    pub half_extents: Vec3,
+    /// Yaw of every box about +Y, radians.
+    pub yaw: f32,
+    /// How far down each box sweeps, metres.
+    pub max_distance: f32,
+}
+
+impl ProfileQuery {
+    /// The downward sweep of box `i`.
+    #[must_use]
+    pub fn sweep(&self, i: usize) -> BoxSweep {
+        let s = if self.count > 1 { i as f32 / (self.count - 1) as f32 } else { 0.0 };
+        BoxSweep::vertical(self.start.lerp(self.end, s), self.half_extents, self.yaw, self.max_distance)
+    }
+
+    pub(crate) fn validate(&self, capacity: usize) -> Result<(), TerrainError> {
+        finite3(self.start, "start")?;
+        finite3(self.end, "end")?;
+        finite3(self.half_extents, "half_extents")?;
+        if !self.yaw.is_finite() {
+            return Err(TerrainError::NonFiniteQuery("yaw"));
+        }
+        if !self.max_distance.is_finite() {
+            return Err(TerrainError::NonFiniteQuery("max_distance"));
+        }
+        if self.half_extents.min_element() < 0.0 {
+            return Err(TerrainError::NegativeQuery("half_extents"));
+        }
+        if self.max_distance < 0.0 {
+            return Err(TerrainError::NegativeQuery("max_distance"));
+        }
+        let capacity = capacity.min(MAX_PROFILE_SAMPLES);
+        if self.count > capacity {
+            return Err(TerrainError::TooManySamples { count: self.count, capacity });
+        }
+        Ok(())
+    }
+}
+
+fn finite3(v: Vec3, field: &'static str) -> Result<(), TerrainError> {
+    if v.is_finite() { Ok(()) } else { Err(TerrainError::NonFiniteQuery(field)) }
+}
+
+/// How a sweep met the triangle it reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HitStatus {
+    /// The box reached the triangle's front face from outside.
+    Clear,
+    /// The box already overlapped the triangle at the start (`time_of_impact` is 0): it started
+    /// inside geometry, and a surface above it may be hidden (SPEC §4 step 2).
+    StartInside,
+    /// The box reached the triangle's back face: it is moving inside a closed volume, so the
+    /// surface it should stand on lies behind the start.
+    BackFace,
+}
+
+impl HitStatus {
+    /// Whether the hit is a clean front-face contact from outside.
+    #[must_use]
+    pub fn is_clear(self) -> bool {
+        self == Self::Clear
+    }
+}
+
+/// The first contact of a [`BoxSweep`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepHit {
+    /// Distance travelled along the direction before contact, metres.
+    pub time_of_impact: f32,
+    /// Contact point on the terrain, world space.
+    pub point: Vec3,
+    /// Unit contact normal on the terrain, pointing against the motion, world space.
+    pub normal: Vec3,
+    /// Index of the triangle, in [`triangles`](super::TriangleTerrain::triangles) order.
+    pub triangle: u32,
+    /// Clean contact, start inside, or back face.
+    pub status: HitStatus,
+}
+
+impl SweepHit {
+    pub(crate) fn from_local(h: &LocalHit, origin: Vec3, triangle: u32) -> Self {
+        let status = if h.start_inside {
+            HitStatus::StartInside
+        } else if h.back_face {
+            HitStatus::BackFace
+        } else {
+            HitStatus::Clear
+        };
+        Self { time_of_impact: h.toi, point: origin + h.point, normal: h.normal, triangle, status }
+    }
+
+    /// The box centre at contact, for a sweep that started at `sweep`.
+    #[must_use]
+    pub fn center_at_impact(&self, sweep: &BoxSweep) -> Vec3 {
+        sweep.center + sweep.direction.normalize_or_zero() * self.time_of_impact
+    }
+}
+
+/// The first triangle a [`Ray`] meets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    /// Distance along the ray, metres.
+    pub distance: f32,
+    /// Hit point, world space.
+    pub point: Vec3,
+    /// Unit face normal, turned to face the ray's origin, world space.
+    pub normal: Vec3,
+    /// Index of the triangle, in [`triangles`](super::TriangleTerrain::triangles) order.
+    pub triangle: u32,
+    /// Whether the ray met the triangle's back face.
+    pub back_face: bool,
+}
