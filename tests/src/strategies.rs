@@ -21,7 +21,11 @@ pub fn linear_float_curve() -> impl Strategy<Value = FloatCurve> {
     key_times(16).prop_flat_map(|times| {
         let n = times.len();
         prop::collection::vec(-10.0f32..10.0, n).prop_map(move |values| {
-            let keys = times.iter().zip(values).map(|(&t, v)| Key::linear(t, v)).collect();
+            let keys = times
+                .iter()
+                .zip(values)
+                .map(|(&t, v)| Key::linear(t, v))
+                .collect();
             FloatCurve::new(keys).expect("generated keys are valid")
         })
     })
@@ -51,7 +55,11 @@ pub fn heightfield(nx: usize, nz: usize, spacing: f32, heights: &[f32]) -> TestM
     let mut vertices = Vec::with_capacity(nx * nz);
     for i in 0..nx {
         for j in 0..nz {
-            vertices.push(Vec3::new(i as f32 * spacing, heights[i * nz + j], j as f32 * spacing));
+            vertices.push(Vec3::new(
+                i as f32 * spacing,
+                heights[i * nz + j],
+                j as f32 * spacing,
+            ));
         }
     }
     let v = |i: usize, j: usize| (i * nz + j) as u32;
@@ -62,7 +70,10 @@ pub fn heightfield(nx: usize, nz: usize, spacing: f32, heights: &[f32]) -> TestM
             triangles.push([v(i + 1, j), v(i, j + 1), v(i + 1, j + 1)]);
         }
     }
-    TestMesh { vertices, triangles }
+    TestMesh {
+        vertices,
+        triangles,
+    }
 }
 
 /// A random heightfield with gentle noise, a step (a raised band) and a few spikes.
@@ -90,7 +101,11 @@ pub fn rough_heightfield() -> impl Strategy<Value = TestMesh> {
 
 /// A soup of 1–40 random triangles in a 2 m cube.
 pub fn triangle_soup() -> impl Strategy<Value = TestMesh> {
-    prop::collection::vec(prop::array::uniform3(prop::array::uniform3(0.0f32..2.0)), 1..40).prop_map(|tris| {
+    prop::collection::vec(
+        prop::array::uniform3(prop::array::uniform3(0.0f32..2.0)),
+        1..40,
+    )
+    .prop_map(|tris| {
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();
         for t in tris {
@@ -98,17 +113,37 @@ pub fn triangle_soup() -> impl Strategy<Value = TestMesh> {
             vertices.extend(t.iter().map(|p| Vec3::from_array(*p)));
             triangles.push([base, base + 1, base + 2]);
         }
-        TestMesh { vertices, triangles }
+        TestMesh {
+            vertices,
+            triangles,
+        }
     })
 }
 
 /// A unit quaternion from a random axis and angle.
 pub fn rotation() -> impl Strategy<Value = Quat> {
-    (prop::array::uniform3(-1.0f32..1.0), -3.2f32..3.2)
-        .prop_map(|(a, angle)| Quat::from_axis_angle(Vec3::from_array(a).normalize_or(Vec3::Y), angle))
+    (prop::array::uniform3(-1.0f32..1.0), -3.2f32..3.2).prop_map(|(a, angle)| {
+        Quat::from_axis_angle(Vec3::from_array(a).normalize_or(Vec3::Y), angle)
+    })
 }
 
 /// A unit direction.
 pub fn direction() -> impl Strategy<Value = Vec3> {
     prop::array::uniform3(-1.0f32..1.0).prop_map(|a| Vec3::from_array(a).normalize_or(Vec3::NEG_Y))
+}
+
+/// The property-test configuration every suite uses: `cases` cases with a fixed seed, so CI is
+/// deterministic. Set `PROPTEST_RNG_SEED` (or `PROPTEST_CASES`) to explore other cases.
+pub fn proptest_config(cases: u32) -> ProptestConfig {
+    let mut config = ProptestConfig {
+        cases,
+        ..ProptestConfig::default()
+    };
+    if std::env::var_os("PROPTEST_CASES").is_some() {
+        config.cases = ProptestConfig::default().cases;
+    }
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        config.rng_seed = proptest::test_runner::RngSeed::Fixed(0x5eed_f007);
+    }
+    config
 }

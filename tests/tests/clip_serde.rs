@@ -20,12 +20,22 @@ fn clip() -> Clip {
         name: "Walk_F".into(),
         gait: Gait::Walk,
         direction: Direction::F,
-        phases: PhaseCurves::biped(0.8, FootSwing::new(0.1, 0.4), FootSwing::new(0.5, 0.4)).unwrap(),
+        phases: PhaseCurves::biped(0.8, FootSwing::new(0.1, 0.4), FootSwing::new(0.5, 0.4))
+            .unwrap(),
         feet: vec![
-            FootCurves { ankle_root_space: curve(0.1), toe_root_space: curve(0.12) },
-            FootCurves { ankle_root_space: curve(-0.1), toe_root_space: curve(-0.12) },
+            FootCurves {
+                ankle_root_space: curve(0.1),
+                toe_root_space: curve(0.12),
+            },
+            FootCurves {
+                ankle_root_space: curve(-0.1),
+                toe_root_space: curve(-0.12),
+            },
         ],
-        sync_markers: vec![SyncMarker { foot: 0, time: 0.3 }, SyncMarker { foot: 1, time: 0.7 }],
+        sync_markers: vec![
+            SyncMarker { foot: 0, time: 0.3 },
+            SyncMarker { foot: 1, time: 0.7 },
+        ],
         root_velocity: Vec3::new(0.0, 0.0, 1.4),
     }
 }
@@ -45,7 +55,9 @@ fn clip_deserialize_refuses_invalid_curves_and_phases() {
     let json = serde_json::to_string(&clip()).unwrap();
     // Unsorted curve keys are refused by the curve's own validation.
     let unsorted = json.replacen("\"time\":0.4", "\"time\":0.9", 1);
-    let err = serde_json::from_str::<Clip>(&unsorted).unwrap_err().to_string();
+    let err = serde_json::from_str::<Clip>(&unsorted)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("curve key 2"), "{err}");
     // A swing longer than the clip is refused by the phase validation.
     let long = json.replacen("\"duration\":0.4", "\"duration\":0.9", 1);
@@ -60,7 +72,13 @@ fn clip_validate_names_the_problem() {
     assert_eq!(c.validate(), Err(ClipError::SchemaVersion { found: 99 }));
     let mut c = clip();
     c.feet.pop();
-    assert_eq!(c.validate(), Err(ClipError::FootCount { phases: 2, curves: 1 }));
+    assert_eq!(
+        c.validate(),
+        Err(ClipError::FootCount {
+            phases: 2,
+            curves: 1
+        })
+    );
     let mut c = clip();
     c.sync_markers.push(SyncMarker { foot: 3, time: 0.1 });
     assert_eq!(c.validate(), Err(ClipError::BadMarker { marker: 2 }));
@@ -73,8 +91,14 @@ fn clip_validate_names_the_problem() {
 fn config_serde_defaults_missing_fields_and_refuses_unknown() {
     let c: PredictConfig = serde_json::from_str(r#"{"vertical_trace_height": 0.3}"#).unwrap();
     assert_eq!(c.vertical_trace_height, 0.3);
-    assert_eq!(c.foot_height_modify, PredictConfig::default().foot_height_modify);
+    assert_eq!(
+        c.foot_height_modify,
+        PredictConfig::default().foot_height_modify
+    );
     assert!(serde_json::from_str::<PredictConfig>(r#"{"vertical_trace_heigth": 0.3}"#).is_err());
     let json = serde_json::to_string(&PredictConfig::default()).unwrap();
-    assert_eq!(serde_json::from_str::<PredictConfig>(&json).unwrap(), PredictConfig::default());
+    assert_eq!(
+        serde_json::from_str::<PredictConfig>(&json).unwrap(),
+        PredictConfig::default()
+    );
 }

@@ -7,19 +7,26 @@ use predict_tests::strategies::{key_times, linear_float_curve, normalised_weight
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 256, ..ProptestConfig::default() }
+    predict_tests::strategies::proptest_config(256)
 }
 
 /// A looping biped with swings of any length up to just under the clip, lifts anywhere.
 fn biped_phases() -> impl Strategy<Value = PhaseCurves> {
-    (0.3f32..3.0, 0.0f32..1.0, 0.05f32..0.95, 0.0f32..1.0, 0.05f32..0.95).prop_map(|(len, l0, d0, l1, d1)| {
-        PhaseCurves::biped(
-            len,
-            FootSwing::new((l0 * len).min(len * 0.999), d0 * len),
-            FootSwing::new((l1 * len).min(len * 0.999), d1 * len),
-        )
-        .expect("generated swings are valid")
-    })
+    (
+        0.3f32..3.0,
+        0.0f32..1.0,
+        0.05f32..0.95,
+        0.0f32..1.0,
+        0.05f32..0.95,
+    )
+        .prop_map(|(len, l0, d0, l1, d1)| {
+            PhaseCurves::biped(
+                len,
+                FootSwing::new((l0 * len).min(len * 0.999), d0 * len),
+                FootSwing::new((l1 * len).min(len * 0.999), d1 * len),
+            )
+            .expect("generated swings are valid")
+        })
 }
 
 proptest! {
@@ -126,8 +133,8 @@ proptest! {
             elapsed += dt as f64;
         }
         let cycles = elapsed / phases.length() as f64;
-        for foot in 0..2 {
-            prop_assert!((lifts[foot] as f64 - cycles).abs() <= 1.0 + 1e-3 * cycles, "{} lifts in {cycles} cycles", lifts[foot]);
+        for count in lifts {
+            prop_assert!((count as f64 - cycles).abs() <= 1.0 + 1e-3 * cycles, "{count} lifts in {cycles} cycles");
         }
     }
 

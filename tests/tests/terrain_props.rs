@@ -5,12 +5,14 @@ use parry3d::math::Pose;
 use parry3d::query::{ShapeCastOptions, cast_shapes};
 use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
-use predict_core::terrain::{BoxSweep, BruteForceTerrain, HitStatus, ProfileQuery, Ray, SweepHit, Terrain, TriangleTerrain};
+use predict_core::terrain::{
+    BoxSweep, BruteForceTerrain, HitStatus, ProfileQuery, Ray, SweepHit, Terrain, TriangleTerrain,
+};
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 256, ..ProptestConfig::default() }
+    predict_tests::strategies::proptest_config(256)
 }
 
 fn terrains(mesh: &TestMesh) -> (TriangleTerrain, BruteForceTerrain) {
@@ -23,19 +25,41 @@ fn same(a: Option<SweepHit>, b: Option<SweepHit>) -> Result<(), TestCaseError> {
     match (a, b) {
         (None, None) => Ok(()),
         (Some(a), Some(b)) => {
-            prop_assert!((a.time_of_impact - b.time_of_impact).abs() <= 1e-4, "toi {} vs {}", a.time_of_impact, b.time_of_impact);
-            prop_assert_eq!(a.status == HitStatus::StartInside, b.status == HitStatus::StartInside);
+            prop_assert!(
+                (a.time_of_impact - b.time_of_impact).abs() <= 1e-4,
+                "toi {} vs {}",
+                a.time_of_impact,
+                b.time_of_impact
+            );
+            prop_assert_eq!(
+                a.status == HitStatus::StartInside,
+                b.status == HitStatus::StartInside
+            );
             Ok(())
         }
-        (a, b) => Err(TestCaseError::fail(format!("hit/miss differ: {a:?} vs {b:?}"))),
+        (a, b) => Err(TestCaseError::fail(format!(
+            "hit/miss differ: {a:?} vs {b:?}"
+        ))),
     }
 }
 
 /// A vertical sweep over a heightfield's area, from 0–0.6 m above its highest point or lower.
 fn vertical_sweeps(mesh: &TestMesh) -> impl Strategy<Value = Vec<BoxSweep>> + use<> {
-    let (lo, hi) = mesh.vertices.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    let (lo, hi) = mesh
+        .vertices
+        .iter()
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), v| {
+            (a.min(*v), b.max(*v))
+        });
     prop::collection::vec(
-        (0.0f32..1.0, 0.0f32..1.0, -0.4f32..0.8, prop::array::uniform3(0.01f32..0.15), -3.2f32..3.2, 0.0f32..1.5),
+        (
+            0.0f32..1.0,
+            0.0f32..1.0,
+            -0.4f32..0.8,
+            prop::array::uniform3(0.01f32..0.15),
+            -3.2f32..3.2,
+            0.0f32..1.5,
+        ),
         1..16,
     )
     .prop_map(move |qs| {
@@ -50,7 +74,13 @@ fn vertical_sweeps(mesh: &TestMesh) -> impl Strategy<Value = Vec<BoxSweep>> + us
 
 fn general_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
     prop::collection::vec(
-        (prop::array::uniform3(-0.5f32..2.5), prop::array::uniform3(0.01f32..0.2), rotation(), direction(), 0.0f32..2.0),
+        (
+            prop::array::uniform3(-0.5f32..2.5),
+            prop::array::uniform3(0.01f32..0.2),
+            rotation(),
+            direction(),
+            0.0f32..2.0,
+        ),
         1..16,
     )
     .prop_map(|qs| {
@@ -168,8 +198,10 @@ proptest! {
                 if h.time_of_impact > 1e-3 && h.status != HitStatus::StartInside {
                     prop_assert!(brute.sweep_box(&at(h.time_of_impact - 1e-3)).unwrap().is_none(), "box overlaps before our impact");
                 }
-                let after = brute.sweep_box(&at(h.time_of_impact + 1e-3)).unwrap();
-                prop_assert!(after.is_some_and(|a| a.status == HitStatus::StartInside), "box does not overlap after our impact");
+                // Touching at our impact: the box grown by 1e-4 m overlaps the terrain there.
+                let touch = BoxSweep { half_extents: s.half_extents + Vec3::splat(1e-4), ..at(h.time_of_impact) };
+                let after = brute.sweep_box(&touch).unwrap();
+                prop_assert!(after.is_some_and(|a| a.status == HitStatus::StartInside), "box does not touch at our impact: {s:?} {h:?}");
             }
             match (ours, theirs) {
                 (Some(a), Some(b)) => {
@@ -201,9 +233,24 @@ fn flat(y: f32, size: f32, at: Vec3) -> (Vec<Vec3>, Vec<[u32; 3]>) {
 #[test]
 fn empty_terrain_misses_everything() {
     let t = TriangleTerrain::new(vec![], vec![]).unwrap();
-    assert_eq!(t.sweep_box(&BoxSweep::vertical(Vec3::ZERO, Vec3::splat(0.1), 0.0, 10.0)).unwrap(), None);
-    assert_eq!(t.cast_ray(&Ray::new(Vec3::ZERO, Vec3::NEG_Y, 10.0)).unwrap(), None);
-    let q = ProfileQuery { start: Vec3::ZERO, end: Vec3::X, count: 4, half_extents: Vec3::splat(0.1), yaw: 0.0, max_distance: 1.0 };
+    assert_eq!(
+        t.sweep_box(&BoxSweep::vertical(Vec3::ZERO, Vec3::splat(0.1), 0.0, 10.0))
+            .unwrap(),
+        None
+    );
+    assert_eq!(
+        t.cast_ray(&Ray::new(Vec3::ZERO, Vec3::NEG_Y, 10.0))
+            .unwrap(),
+        None
+    );
+    let q = ProfileQuery {
+        start: Vec3::ZERO,
+        end: Vec3::X,
+        count: 4,
+        half_extents: Vec3::splat(0.1),
+        yaw: 0.0,
+        max_distance: 1.0,
+    };
     let mut out = [None; 4];
     t.profile(&q, &mut out).unwrap();
     assert!(out.iter().all(Option::is_none));
@@ -213,16 +260,41 @@ fn empty_terrain_misses_everything() {
 fn start_inside_is_flagged_and_back_faces_too() {
     let (v, t) = flat(0.0, 2.0, Vec3::ZERO);
     let terrain = TriangleTerrain::new(v, t).unwrap();
-    let inside = terrain.sweep_box(&BoxSweep::vertical(Vec3::new(0.0, 0.05, 0.0), Vec3::splat(0.1), 0.3, 1.0)).unwrap().unwrap();
+    let inside = terrain
+        .sweep_box(&BoxSweep::vertical(
+            Vec3::new(0.0, 0.05, 0.0),
+            Vec3::splat(0.1),
+            0.3,
+            1.0,
+        ))
+        .unwrap()
+        .unwrap();
     assert_eq!(inside.status, HitStatus::StartInside);
     assert_eq!(inside.time_of_impact, 0.0);
     // From below, a downward sweep never meets the ground; an upward one meets its back face.
-    assert!(terrain.sweep_box(&BoxSweep::vertical(Vec3::new(0.0, -0.5, 0.0), Vec3::splat(0.1), 0.0, 1.0)).unwrap().is_none());
-    let up = BoxSweep { direction: Vec3::Y, ..BoxSweep::vertical(Vec3::new(0.0, -0.5, 0.0), Vec3::splat(0.1), 0.0, 1.0) };
+    assert!(
+        terrain
+            .sweep_box(&BoxSweep::vertical(
+                Vec3::new(0.0, -0.5, 0.0),
+                Vec3::splat(0.1),
+                0.0,
+                1.0
+            ))
+            .unwrap()
+            .is_none()
+    );
+    let up = BoxSweep {
+        direction: Vec3::Y,
+        ..BoxSweep::vertical(Vec3::new(0.0, -0.5, 0.0), Vec3::splat(0.1), 0.0, 1.0)
+    };
     let back = terrain.sweep_box(&up).unwrap().unwrap();
     assert_eq!(back.status, HitStatus::BackFace);
     assert!((back.time_of_impact - 0.4).abs() < 1e-5);
-    assert!(back.normal.y < -0.99, "normal faces the box: {}", back.normal);
+    assert!(
+        back.normal.y < -0.99,
+        "normal faces the box: {}",
+        back.normal
+    );
 }
 
 #[test]
@@ -231,10 +303,26 @@ fn ten_thousand_identical_triangles_deep_tree() {
     let tris = vec![[0u32, 1, 2]; 10_000];
     let terrain = TriangleTerrain::new(v, tris).unwrap();
     assert_eq!(terrain.triangles().len(), 10_000);
-    let hit = terrain.sweep_box(&BoxSweep::vertical(Vec3::new(-0.5, 0.5, 0.5), Vec3::splat(0.05), 0.0, 1.0)).unwrap().unwrap();
+    let hit = terrain
+        .sweep_box(&BoxSweep::vertical(
+            Vec3::new(-0.5, 0.5, 0.5),
+            Vec3::splat(0.05),
+            0.0,
+            1.0,
+        ))
+        .unwrap()
+        .unwrap();
     assert!((hit.time_of_impact - 0.45).abs() < 1e-5);
     let brute = terrain.to_brute_force();
-    let b = brute.sweep_box(&BoxSweep::vertical(Vec3::new(-0.5, 0.5, 0.5), Vec3::splat(0.05), 0.0, 1.0)).unwrap().unwrap();
+    let b = brute
+        .sweep_box(&BoxSweep::vertical(
+            Vec3::new(-0.5, 0.5, 0.5),
+            Vec3::splat(0.05),
+            0.0,
+            1.0,
+        ))
+        .unwrap()
+        .unwrap();
     assert_eq!(hit.time_of_impact, b.time_of_impact);
 }
 
@@ -244,13 +332,35 @@ fn huge_coordinates_keep_precision() {
     let (v, t) = flat(10.0, 3.0, at);
     let terrain = TriangleTerrain::new(v, t).unwrap();
     let c = at + Vec3::new(0.3, 10.5, 0.2);
-    let hit = terrain.sweep_box(&BoxSweep::vertical(c, Vec3::new(0.06, 0.05, 0.13), 0.7, 1.0)).unwrap().unwrap();
-    assert!((hit.time_of_impact - 0.45).abs() < 1e-4, "{}", hit.time_of_impact);
-    let general = BoxSweep { rotation: Quat::from_rotation_x(0.3), ..BoxSweep::vertical(c, Vec3::new(0.06, 0.05, 0.13), 0.7, 1.0) };
+    let hit = terrain
+        .sweep_box(&BoxSweep::vertical(
+            c,
+            Vec3::new(0.06, 0.05, 0.13),
+            0.7,
+            1.0,
+        ))
+        .unwrap()
+        .unwrap();
+    assert!(
+        (hit.time_of_impact - 0.45).abs() < 1e-4,
+        "{}",
+        hit.time_of_impact
+    );
+    let general = BoxSweep {
+        rotation: Quat::from_rotation_x(0.3),
+        ..BoxSweep::vertical(c, Vec3::new(0.06, 0.05, 0.13), 0.7, 1.0)
+    };
     let g = terrain.sweep_box(&general).unwrap().unwrap();
     let want = 0.5 - (0.05 * 0.3f32.cos() + 0.13 * 0.3f32.sin());
-    assert!((g.time_of_impact - want).abs() < 1e-4, "{} vs {want}", g.time_of_impact);
-    let ray = terrain.cast_ray(&Ray::new(c, Vec3::NEG_Y, 2.0)).unwrap().unwrap();
+    assert!(
+        (g.time_of_impact - want).abs() < 1e-4,
+        "{} vs {want}",
+        g.time_of_impact
+    );
+    let ray = terrain
+        .cast_ray(&Ray::new(c, Vec3::NEG_Y, 2.0))
+        .unwrap()
+        .unwrap();
     assert!((ray.distance - 0.5).abs() < 1e-4);
 }
 
@@ -269,18 +379,49 @@ fn degenerate_triangles_are_skipped_and_counted() {
 fn bad_input_and_queries_are_refused() {
     use predict_core::terrain::TerrainError;
     let (mut v, t) = flat(0.0, 1.0, Vec3::ZERO);
-    assert_eq!(TriangleTerrain::new(v.clone(), vec![[0, 1, 9]]).unwrap_err(), TerrainError::IndexOutOfRange { triangle: 0 });
+    assert_eq!(
+        TriangleTerrain::new(v.clone(), vec![[0, 1, 9]]).unwrap_err(),
+        TerrainError::IndexOutOfRange { triangle: 0 }
+    );
     v[2].y = f32::INFINITY;
-    assert_eq!(TriangleTerrain::new(v, t.clone()).unwrap_err(), TerrainError::NonFiniteVertex { index: 2 });
+    assert_eq!(
+        TriangleTerrain::new(v, t.clone()).unwrap_err(),
+        TerrainError::NonFiniteVertex { index: 2 }
+    );
     let (v, t) = flat(0.0, 1.0, Vec3::ZERO);
     let terrain = TriangleTerrain::new(v, t).unwrap();
     let s = BoxSweep::vertical(Vec3::new(0.0, f32::NAN, 0.0), Vec3::splat(0.1), 0.0, 1.0);
-    assert_eq!(terrain.sweep_box(&s).unwrap_err(), TerrainError::NonFiniteQuery("center"));
-    let s = BoxSweep { direction: Vec3::ZERO, ..BoxSweep::vertical(Vec3::ZERO, Vec3::splat(0.1), 0.0, 1.0) };
-    assert_eq!(terrain.sweep_box(&s).unwrap_err(), TerrainError::ZeroDirection);
+    assert_eq!(
+        terrain.sweep_box(&s).unwrap_err(),
+        TerrainError::NonFiniteQuery("center")
+    );
+    let s = BoxSweep {
+        direction: Vec3::ZERO,
+        ..BoxSweep::vertical(Vec3::ZERO, Vec3::splat(0.1), 0.0, 1.0)
+    };
+    assert_eq!(
+        terrain.sweep_box(&s).unwrap_err(),
+        TerrainError::ZeroDirection
+    );
     let s = BoxSweep::vertical(Vec3::ZERO, Vec3::new(0.1, -0.1, 0.1), 0.0, 1.0);
-    assert_eq!(terrain.sweep_box(&s).unwrap_err(), TerrainError::NegativeQuery("half_extents"));
-    let q = ProfileQuery { start: Vec3::ZERO, end: Vec3::X, count: 5, half_extents: Vec3::splat(0.1), yaw: 0.0, max_distance: 1.0 };
+    assert_eq!(
+        terrain.sweep_box(&s).unwrap_err(),
+        TerrainError::NegativeQuery("half_extents")
+    );
+    let q = ProfileQuery {
+        start: Vec3::ZERO,
+        end: Vec3::X,
+        count: 5,
+        half_extents: Vec3::splat(0.1),
+        yaw: 0.0,
+        max_distance: 1.0,
+    };
     let mut out = [None; 4];
-    assert_eq!(terrain.profile(&q, &mut out).unwrap_err(), TerrainError::TooManySamples { count: 5, capacity: 4 });
+    assert_eq!(
+        terrain.profile(&q, &mut out).unwrap_err(),
+        TerrainError::TooManySamples {
+            count: 5,
+            capacity: 4
+        }
+    );
 }

@@ -178,12 +178,21 @@ impl fmt::Display for ClipError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::SchemaVersion { found } => {
-                write!(f, "clip schema version {found} is not supported (this build reads {CLIP_SCHEMA_VERSION})")
+                write!(
+                    f,
+                    "clip schema version {found} is not supported (this build reads {CLIP_SCHEMA_VERSION})"
+                )
             }
             Self::FootCount { phases, curves } => {
-                write!(f, "phases have {phases} feet but foot curves are given for {curves}")
+                write!(
+                    f,
+                    "phases have {phases} feet but foot curves are given for {curves}"
+                )
             }
-            Self::BadMarker { marker } => write!(f, "sync marker {marker} names no foot or lies outside the clip"),
+            Self::BadMarker { marker } => write!(
+                f,
+                "sync marker {marker} names no foot or lies outside the clip"
+            ),
             Self::NonFiniteRootVelocity => f.write_str("root velocity is not finite"),
         }
     }
@@ -198,10 +207,15 @@ impl Clip {
     /// The first [`ClipError`] found.
     pub fn validate(&self) -> Result<(), ClipError> {
         if self.schema_version != CLIP_SCHEMA_VERSION {
-            return Err(ClipError::SchemaVersion { found: self.schema_version });
+            return Err(ClipError::SchemaVersion {
+                found: self.schema_version,
+            });
         }
         if self.feet.len() != self.phases.foot_count() {
-            return Err(ClipError::FootCount { phases: self.phases.foot_count(), curves: self.feet.len() });
+            return Err(ClipError::FootCount {
+                phases: self.phases.foot_count(),
+                curves: self.feet.len(),
+            });
         }
         let length = self.length();
         if let Some(marker) = self
@@ -248,7 +262,11 @@ impl Clip {
     }
 
     fn sample(&self, curve: &Vec3Curve, time: f32) -> Vec3 {
-        if self.phases.is_looping() { curve.sample_looping(time) } else { curve.sample_clamped(time) }
+        if self.phases.is_looping() {
+            curve.sample_looping(time)
+        } else {
+            curve.sample_clamped(time)
+        }
     }
 }
 

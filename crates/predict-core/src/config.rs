@@ -180,20 +180,38 @@ impl PredictConfig {
             check("foot_box_trace_half_size", v, true)?;
         }
         check("vertical_trace_height", self.vertical_trace_height, true)?;
-        check("transition_height_threshold", self.transition_height_threshold, false)?;
-        check("transition_sub_section_length", self.transition_sub_section_length, true)?;
+        check(
+            "transition_height_threshold",
+            self.transition_height_threshold,
+            false,
+        )?;
+        check(
+            "transition_sub_section_length",
+            self.transition_sub_section_length,
+            true,
+        )?;
         check("foot_height_modify", self.foot_height_modify, false)?;
         if !self.enable_trace_height.is_finite() {
-            return Err(ConfigError { field: "enable_trace_height", problem: ConfigProblem::NotFinite });
+            return Err(ConfigError {
+                field: "enable_trace_height",
+                problem: ConfigProblem::NotFinite,
+            });
         }
         check("max_trans_time", self.max_trans_time, false)?;
         check("min_pelvis_scale", self.min_pelvis_scale, false)?;
         check("max_pelvis_scale", self.max_pelvis_scale, false)?;
         if self.min_pelvis_scale > self.max_pelvis_scale {
-            return Err(ConfigError { field: "min_pelvis_scale", problem: ConfigProblem::MinAboveMax });
+            return Err(ConfigError {
+                field: "min_pelvis_scale",
+                problem: ConfigProblem::MinAboveMax,
+            });
         }
         check("feet_interp_speed", self.feet_interp_speed, false)?;
-        check("transition_interp_speed", self.transition_interp_speed, false)?;
+        check(
+            "transition_interp_speed",
+            self.transition_interp_speed,
+            false,
+        )?;
         check("idle_move_interp_speed", self.idle_move_interp_speed, false)?;
         Ok(())
     }
@@ -212,17 +230,53 @@ mod tests {
     fn config_names_every_bad_field() {
         let c = PredictConfig::default;
         let cases: [(PredictConfig, &str, ConfigProblem); 8] = [
-            (c().with_foot_box_trace_half_size(Vec3::new(0.1, -0.1, 0.1)), "foot_box_trace_half_size", ConfigProblem::Negative),
-            (c().with_vertical_trace_height(f32::INFINITY), "vertical_trace_height", ConfigProblem::NotFinite),
-            (c().with_transition_sub_section_length(0.0), "transition_sub_section_length", ConfigProblem::NotPositive),
-            (c().with_foot_height_modify(-0.01), "foot_height_modify", ConfigProblem::Negative),
-            (c().with_enable_trace_height(Vec3::NAN), "enable_trace_height", ConfigProblem::NotFinite),
-            (c().with_min_pelvis_scale(2.0), "min_pelvis_scale", ConfigProblem::MinAboveMax),
-            (c().with_idle_move_interp_speed(f32::NAN), "idle_move_interp_speed", ConfigProblem::NotFinite),
-            (c().with_max_trans_time(-1.0), "max_trans_time", ConfigProblem::Negative),
+            (
+                c().with_foot_box_trace_half_size(Vec3::new(0.1, -0.1, 0.1)),
+                "foot_box_trace_half_size",
+                ConfigProblem::Negative,
+            ),
+            (
+                c().with_vertical_trace_height(f32::INFINITY),
+                "vertical_trace_height",
+                ConfigProblem::NotFinite,
+            ),
+            (
+                c().with_transition_sub_section_length(0.0),
+                "transition_sub_section_length",
+                ConfigProblem::NotPositive,
+            ),
+            (
+                c().with_foot_height_modify(-0.01),
+                "foot_height_modify",
+                ConfigProblem::Negative,
+            ),
+            (
+                c().with_enable_trace_height(Vec3::NAN),
+                "enable_trace_height",
+                ConfigProblem::NotFinite,
+            ),
+            (
+                c().with_min_pelvis_scale(2.0),
+                "min_pelvis_scale",
+                ConfigProblem::MinAboveMax,
+            ),
+            (
+                c().with_idle_move_interp_speed(f32::NAN),
+                "idle_move_interp_speed",
+                ConfigProblem::NotFinite,
+            ),
+            (
+                c().with_max_trans_time(-1.0),
+                "max_trans_time",
+                ConfigProblem::Negative,
+            ),
         ];
         for (config, field, problem) in cases {
-            assert_eq!(config.validate(), Err(ConfigError { field, problem }), "{field}");
+            assert_eq!(
+                config.validate(),
+                Err(ConfigError { field, problem }),
+                "{field}"
+            );
         }
     }
 }

@@ -74,7 +74,10 @@ mod tests {
         assert_eq!(right.get(Direction::RF), 1.0);
         let idle = DirectionWeights::from_velocity(Vec3::ZERO, HipFacing::Forward);
         assert_eq!(idle.get(Direction::F), 1.0);
-        assert_eq!(DirectionWeights::from_velocity(Vec3::NAN, HipFacing::Forward).get(Direction::F), 1.0);
+        assert_eq!(
+            DirectionWeights::from_velocity(Vec3::NAN, HipFacing::Forward).get(Direction::F),
+            1.0
+        );
         assert_eq!(f.scaled(0.5)[0], 0.5);
     }
 }

@@ -63,12 +63,19 @@ impl fmt::Display for BlendError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::Empty => f.write_str("blend has no clips"),
-            Self::TooManyClips(n) => write!(f, "blend has {n} clips, at most {MAX_BLEND_CLIPS} are supported"),
+            Self::TooManyClips(n) => write!(
+                f,
+                "blend has {n} clips, at most {MAX_BLEND_CLIPS} are supported"
+            ),
             Self::CountMismatch { lengths, weights } => {
                 write!(f, "blend has {lengths} clip lengths but {weights} weights")
             }
-            Self::BadWeight { index } => write!(f, "blend weight of clip {index} is negative or not finite"),
-            Self::BadLength { index } => write!(f, "length of clip {index} is not a positive finite number"),
+            Self::BadWeight { index } => {
+                write!(f, "blend weight of clip {index} is negative or not finite")
+            }
+            Self::BadLength { index } => {
+                write!(f, "length of clip {index} is not a positive finite number")
+            }
             Self::ZeroTotalWeight => f.write_str("every blend weight is zero"),
         }
     }

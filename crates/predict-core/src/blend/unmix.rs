@@ -48,7 +48,10 @@ impl SyncGroup {
     /// and finite, a negative or non-finite weight, or weights that are all zero.
     pub fn new(lengths: &[f32], weights: &[f32]) -> Result<Self, BlendError> {
         if lengths.len() != weights.len() {
-            return Err(BlendError::CountMismatch { lengths: lengths.len(), weights: weights.len() });
+            return Err(BlendError::CountMismatch {
+                lengths: lengths.len(),
+                weights: weights.len(),
+            });
         }
         if lengths.is_empty() {
             return Err(BlendError::Empty);
@@ -67,7 +70,11 @@ impl SyncGroup {
             total += w;
         }
         if !(total > 0.0 && total.is_finite()) {
-            return Err(if total > 0.0 { BlendError::BadWeight { index: 0 } } else { BlendError::ZeroTotalWeight });
+            return Err(if total > 0.0 {
+                BlendError::BadWeight { index: 0 }
+            } else {
+                BlendError::ZeroTotalWeight
+            });
         }
         let mut group = Self {
             lengths: [0.0; MAX_BLEND_CLIPS],
@@ -134,7 +141,10 @@ impl SyncGroup {
         for (v, &t) in values.iter_mut().zip(self.lengths()) {
             *v = t * scale;
         }
-        PerClip { values, len: self.len }
+        PerClip {
+            values,
+            len: self.len,
+        }
     }
 
     /// Every clip's time from the leader's time alone (followers keep the leader's progress).
@@ -145,7 +155,10 @@ impl SyncGroup {
         for (v, &t) in values.iter_mut().zip(self.lengths()) {
             *v = t * progress;
         }
-        PerClip { values, len: self.len }
+        PerClip {
+            values,
+            len: self.len,
+        }
     }
 
     /// Per-clip values given directly (engines such as Bevy expose each clip's time), copied into
@@ -156,19 +169,29 @@ impl SyncGroup {
         for (o, &v) in out.iter_mut().zip(values.iter().take(self.len)) {
             *o = v;
         }
-        PerClip { values: out, len: self.len }
+        PerClip {
+            values: out,
+            len: self.len,
+        }
     }
 
     /// The blended value `C = Σ B_i·v_i` of per-clip values, as the engine mixes curves.
     #[must_use]
     pub fn mix(&self, per_clip: &[f32]) -> f32 {
-        self.weights().iter().zip(per_clip).map(|(w, v)| w * v).sum()
+        self.weights()
+            .iter()
+            .zip(per_clip)
+            .map(|(w, v)| w * v)
+            .sum()
     }
 
     /// Re-blends per-clip vectors (sampled bone positions) with the group's weights.
     #[must_use]
     pub fn reblend(&self, per_clip: &[Vec3]) -> Vec3 {
-        self.weights().iter().zip(per_clip).fold(Vec3::ZERO, |acc, (&w, &v)| acc + v * w)
+        self.weights()
+            .iter()
+            .zip(per_clip)
+            .fold(Vec3::ZERO, |acc, (&w, &v)| acc + v * w)
     }
 }
 
@@ -179,13 +202,37 @@ mod tests {
     #[test]
     fn sync_group_refuses_bad_weights() {
         assert_eq!(SyncGroup::new(&[], &[]).unwrap_err(), BlendError::Empty);
-        assert_eq!(SyncGroup::new(&[1.0], &[0.0]).unwrap_err(), BlendError::ZeroTotalWeight);
-        assert_eq!(SyncGroup::new(&[1.0, 1.0], &[0.5, -0.1]).unwrap_err(), BlendError::BadWeight { index: 1 });
-        assert_eq!(SyncGroup::new(&[1.0], &[f32::NAN]).unwrap_err(), BlendError::BadWeight { index: 0 });
-        assert_eq!(SyncGroup::new(&[1.0], &[f32::INFINITY]).unwrap_err(), BlendError::BadWeight { index: 0 });
-        assert_eq!(SyncGroup::new(&[0.0], &[1.0]).unwrap_err(), BlendError::BadLength { index: 0 });
-        assert_eq!(SyncGroup::new(&[1.0], &[1.0, 2.0]).unwrap_err(), BlendError::CountMismatch { lengths: 1, weights: 2 });
-        assert_eq!(SyncGroup::new(&[1.0; 13], &[1.0; 13]).unwrap_err(), BlendError::TooManyClips(13));
+        assert_eq!(
+            SyncGroup::new(&[1.0], &[0.0]).unwrap_err(),
+            BlendError::ZeroTotalWeight
+        );
+        assert_eq!(
+            SyncGroup::new(&[1.0, 1.0], &[0.5, -0.1]).unwrap_err(),
+            BlendError::BadWeight { index: 1 }
+        );
+        assert_eq!(
+            SyncGroup::new(&[1.0], &[f32::NAN]).unwrap_err(),
+            BlendError::BadWeight { index: 0 }
+        );
+        assert_eq!(
+            SyncGroup::new(&[1.0], &[f32::INFINITY]).unwrap_err(),
+            BlendError::BadWeight { index: 0 }
+        );
+        assert_eq!(
+            SyncGroup::new(&[0.0], &[1.0]).unwrap_err(),
+            BlendError::BadLength { index: 0 }
+        );
+        assert_eq!(
+            SyncGroup::new(&[1.0], &[1.0, 2.0]).unwrap_err(),
+            BlendError::CountMismatch {
+                lengths: 1,
+                weights: 2
+            }
+        );
+        assert_eq!(
+            SyncGroup::new(&[1.0; 13], &[1.0; 13]).unwrap_err(),
+            BlendError::TooManyClips(13)
+        );
         // Huge finite weights that overflow the sum are refused, not turned into NaN.
         assert!(SyncGroup::new(&[1.0, 1.0], &[f32::MAX, f32::MAX]).is_err());
     }

@@ -69,8 +69,14 @@ impl CurveValue for Vec3 {
 /// One key of a curve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(bound(serialize = "T: CurveValue + serde::Serialize")))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: CurveValue + serde::Deserialize<'de>")))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(serialize = "T: CurveValue + serde::Serialize"))
+)]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(deserialize = "T: CurveValue + serde::Deserialize<'de>"))
+)]
 pub struct Key<T> {
     /// Time of the key, in seconds.
     pub time: f32,
@@ -80,10 +86,16 @@ pub struct Key<T> {
     #[cfg_attr(feature = "serde", serde(default))]
     pub interpolation: Interpolation,
     /// Incoming tangent (value per second), used when the previous key is cubic.
-    #[cfg_attr(feature = "serde", serde(default = "zero", skip_serializing_if = "is_zero"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "zero", skip_serializing_if = "is_zero")
+    )]
     pub in_tangent: T,
     /// Outgoing tangent (value per second), used when this key is cubic.
-    #[cfg_attr(feature = "serde", serde(default = "zero", skip_serializing_if = "is_zero"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "zero", skip_serializing_if = "is_zero")
+    )]
     pub out_tangent: T,
 }
 
@@ -101,28 +113,55 @@ impl<T: CurveValue> Key<T> {
     /// A key whose segment to the next key is held constant.
     #[must_use]
     pub fn constant(time: f32, value: T) -> Self {
-        Self { time, value, interpolation: Interpolation::Constant, in_tangent: T::ZERO, out_tangent: T::ZERO }
+        Self {
+            time,
+            value,
+            interpolation: Interpolation::Constant,
+            in_tangent: T::ZERO,
+            out_tangent: T::ZERO,
+        }
     }
 
     /// A key whose segment to the next key is linear.
     #[must_use]
     pub fn linear(time: f32, value: T) -> Self {
-        Self { time, value, interpolation: Interpolation::Linear, in_tangent: T::ZERO, out_tangent: T::ZERO }
+        Self {
+            time,
+            value,
+            interpolation: Interpolation::Linear,
+            in_tangent: T::ZERO,
+            out_tangent: T::ZERO,
+        }
     }
 
     /// A cubic Hermite key with its in- and out-tangents (value per second).
     #[must_use]
     pub fn cubic(time: f32, value: T, in_tangent: T, out_tangent: T) -> Self {
-        Self { time, value, interpolation: Interpolation::CubicHermite, in_tangent, out_tangent }
+        Self {
+            time,
+            value,
+            interpolation: Interpolation::CubicHermite,
+            in_tangent,
+            out_tangent,
+        }
     }
 }
 
 /// A validated, non-empty curve with strictly increasing key times.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "Vec<Key<T>>", into = "Vec<Key<T>>"))]
-#[cfg_attr(feature = "serde", serde(bound(serialize = "T: CurveValue + serde::Serialize")))]
-#[cfg_attr(feature = "serde", serde(bound(deserialize = "T: CurveValue + serde::Deserialize<'de>")))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "Vec<Key<T>>", into = "Vec<Key<T>>")
+)]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(serialize = "T: CurveValue + serde::Serialize"))
+)]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound(deserialize = "T: CurveValue + serde::Deserialize<'de>"))
+)]
 pub struct Curve<T: CurveValue> {
     keys: Vec<Key<T>>,
 }
@@ -159,7 +198,9 @@ impl<T: CurveValue> Curve<T> {
     /// A curve with one constant key: the same value at every time.
     #[must_use]
     pub fn constant(value: T) -> Self {
-        Self { keys: alloc::vec![Key::constant(0.0, value)] }
+        Self {
+            keys: alloc::vec![Key::constant(0.0, value)],
+        }
     }
 
     /// The keys, sorted by time.
@@ -178,7 +219,11 @@ impl<T: CurveValue> Curve<T> {
     #[must_use]
     pub fn sample(&self, time: f32) -> Option<T> {
         let (start, end) = self.domain();
-        if time >= start && time <= end { Some(self.sample_clamped(time)) } else { None }
+        if time >= start && time <= end {
+            Some(self.sample_clamped(time))
+        } else {
+            None
+        }
     }
 
     /// The value at `time`, holding the first and last values outside the domain.
@@ -216,7 +261,10 @@ impl<T: CurveValue> Curve<T> {
 /// Checks keys for every rule of [`Curve::new`].
 fn validate_keys<T: CurveValue>(keys: &[Key<T>]) -> Result<(), CurveError> {
     if keys.is_empty() {
-        return Err(CurveError { kind: CurveErrorKind::Empty, key_index: 0 });
+        return Err(CurveError {
+            kind: CurveErrorKind::Empty,
+            key_index: 0,
+        });
     }
     for (i, k) in keys.iter().enumerate() {
         let fail = |kind| Err(CurveError { kind, key_index: i });
@@ -282,18 +330,39 @@ mod tests {
 
     #[test]
     fn curve_names_bad_key_index() {
-        let keys = vec![Key::linear(0.0, 1.0), Key::linear(1.0, 2.0), Key::linear(0.5, 3.0)];
+        let keys = vec![
+            Key::linear(0.0, 1.0),
+            Key::linear(1.0, 2.0),
+            Key::linear(0.5, 3.0),
+        ];
         let err = FloatCurve::new(keys).unwrap_err();
         assert_eq!((err.kind, err.key_index), (CurveErrorKind::Unsorted, 2));
         let keys = vec![Key::linear(0.0, 1.0), Key::linear(0.0, 2.0)];
-        assert_eq!(FloatCurve::new(keys).unwrap_err().kind, CurveErrorKind::DuplicateTime);
+        assert_eq!(
+            FloatCurve::new(keys).unwrap_err().kind,
+            CurveErrorKind::DuplicateTime
+        );
         let keys = vec![Key::linear(0.0, 1.0), Key::linear(1.0, f32::NAN)];
         let err = FloatCurve::new(keys).unwrap_err();
-        assert_eq!((err.kind, err.key_index), (CurveErrorKind::NonFiniteValue, 1));
+        assert_eq!(
+            (err.kind, err.key_index),
+            (CurveErrorKind::NonFiniteValue, 1)
+        );
         let keys = vec![Key::linear(f32::INFINITY, 1.0)];
-        assert_eq!(FloatCurve::new(keys).unwrap_err().kind, CurveErrorKind::NonFiniteTime);
-        let keys = vec![Key::cubic(0.0, Vec3::ZERO, Vec3::ZERO, Vec3::new(0.0, f32::NAN, 0.0))];
-        assert_eq!(Vec3Curve::new(keys).unwrap_err().kind, CurveErrorKind::NonFiniteTangent);
+        assert_eq!(
+            FloatCurve::new(keys).unwrap_err().kind,
+            CurveErrorKind::NonFiniteTime
+        );
+        let keys = vec![Key::cubic(
+            0.0,
+            Vec3::ZERO,
+            Vec3::ZERO,
+            Vec3::new(0.0, f32::NAN, 0.0),
+        )];
+        assert_eq!(
+            Vec3Curve::new(keys).unwrap_err().kind,
+            CurveErrorKind::NonFiniteTangent
+        );
     }
 
     #[test]
@@ -306,13 +375,21 @@ mod tests {
     #[test]
     fn curve_cubic_matches_hermite_endpoints_and_tangents() {
         // p(t) = t³ on [0, 1]: p'(0) = 0, p'(1) = 3; Hermite reproduces cubics exactly.
-        let c = FloatCurve::new(vec![Key::cubic(0.0, 0.0, 0.0, 0.0), Key::cubic(1.0, 1.0, 3.0, 0.0)]).unwrap();
+        let c = FloatCurve::new(vec![
+            Key::cubic(0.0, 0.0, 0.0, 0.0),
+            Key::cubic(1.0, 1.0, 3.0, 0.0),
+        ])
+        .unwrap();
         for i in 0..=10 {
             let t = i as f32 / 10.0;
             assert!((c.sample_clamped(t) - t * t * t).abs() < 1e-6, "t = {t}");
         }
         // Scaled domain: p(t) = (t/2)³ · 8 on [0, 2], derivative 12·(t/2)²/2 → 6 at t = 2.
-        let c = FloatCurve::new(vec![Key::cubic(0.0, 0.0, 0.0, 0.0), Key::cubic(2.0, 8.0, 12.0, 0.0)]).unwrap();
+        let c = FloatCurve::new(vec![
+            Key::cubic(0.0, 0.0, 0.0, 0.0),
+            Key::cubic(2.0, 8.0, 12.0, 0.0),
+        ])
+        .unwrap();
         assert!((c.sample_clamped(1.0) - 1.0).abs() < 1e-5);
     }
 

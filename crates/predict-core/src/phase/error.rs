@@ -50,21 +50,37 @@ pub enum PhaseError {
 impl fmt::Display for PhaseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::BadLength(l) => write!(f, "clip length {l} is not a positive finite number of seconds"),
+            Self::BadLength(l) => write!(
+                f,
+                "clip length {l} is not a positive finite number of seconds"
+            ),
             Self::NoFeet => f.write_str("no feet given"),
-            Self::TooManyFeet(n) => write!(f, "{n} feet given, at most {} are supported", super::MAX_FEET),
+            Self::TooManyFeet(n) => write!(
+                f,
+                "{n} feet given, at most {} are supported",
+                super::MAX_FEET
+            ),
             Self::BadLiftOff { foot, swing } => {
-                write!(f, "foot {foot} swing {swing}: lift-off time is not finite or outside the clip")
+                write!(
+                    f,
+                    "foot {foot} swing {swing}: lift-off time is not finite or outside the clip"
+                )
             }
             Self::BadDuration { foot, swing } => write!(
                 f,
                 "foot {foot} swing {swing}: duration is not positive and finite, or leaves the foot no stance"
             ),
             Self::Overlap { foot, swing } => {
-                write!(f, "foot {foot} swing {swing}: overlaps the previous swing or is out of order")
+                write!(
+                    f,
+                    "foot {foot} swing {swing}: overlaps the previous swing or is out of order"
+                )
             }
             Self::BadPlacement { foot } => {
-                write!(f, "foot {foot}: placement fraction or offset is not finite, or swing fraction not in (0, 1)")
+                write!(
+                    f,
+                    "foot {foot}: placement fraction or offset is not finite, or swing fraction not in (0, 1)"
+                )
             }
             Self::MissingMarker { foot } => write!(f, "foot {foot} has no sync marker"),
             Self::MarkersNotAlternating { spacing_fraction } => write!(

@@ -36,16 +36,28 @@ pub(super) fn collect(length: f32, looping: bool, feet: &[Vec<FootSwing>]) -> Ve
     let mut events = Vec::new();
     for (foot, swings) in feet.iter().enumerate() {
         for (swing, s) in swings.iter().enumerate() {
-            events.push(PhaseEvent { time: s.lift_off, foot, swing, kind: PhaseEventKind::LiftOff });
+            events.push(PhaseEvent {
+                time: s.lift_off,
+                foot,
+                swing,
+                kind: PhaseEventKind::LiftOff,
+            });
             let mut land = s.lift_off + s.duration;
             if looping && land >= length {
                 land -= length;
             }
-            events.push(PhaseEvent { time: land, foot, swing, kind: PhaseEventKind::Landing });
+            events.push(PhaseEvent {
+                time: land,
+                foot,
+                swing,
+                kind: PhaseEventKind::Landing,
+            });
         }
     }
     events.sort_by(|a, b| {
-        a.time.total_cmp(&b.time).then_with(|| (a.kind == PhaseEventKind::LiftOff).cmp(&(b.kind == PhaseEventKind::LiftOff)))
+        a.time.total_cmp(&b.time).then_with(|| {
+            (a.kind == PhaseEventKind::LiftOff).cmp(&(b.kind == PhaseEventKind::LiftOff))
+        })
     });
     events
 }
@@ -66,7 +78,14 @@ pub struct PhaseEvents<'a> {
 
 impl<'a> PhaseEvents<'a> {
     pub(super) fn new(phases: &'a PhaseCurves, t0: f32, dt: f32) -> Self {
-        let empty = Self { events: &[], after: 0.0, until: 0.0, passes_left: 0, index: 0, first_pass: true };
+        let empty = Self {
+            events: &[],
+            after: 0.0,
+            until: 0.0,
+            passes_left: 0,
+            index: 0,
+            first_pass: true,
+        };
         if !(dt >= 0.0 && dt.is_finite() && t0.is_finite()) {
             return empty;
         }
@@ -85,7 +104,14 @@ impl<'a> PhaseEvents<'a> {
         } else {
             (0, end.min(length))
         };
-        Self { events: &phases.events, after: start, until, passes_left: passes, index: 0, first_pass: true }
+        Self {
+            events: &phases.events,
+            after: start,
+            until,
+            passes_left: passes,
+            index: 0,
+            first_pass: true,
+        }
     }
 }
 
@@ -124,16 +150,24 @@ mod tests {
 
     #[test]
     fn events_long_dt_repeats_each_cycle() {
-        let p = PhaseCurves::biped(1.0, FootSwing::new(0.1, 0.5), FootSwing::new(0.6, 0.5)).unwrap();
-        let lifts = p.events(0.0, 3.0).filter(|e| e.kind == PhaseEventKind::LiftOff).count();
+        let p =
+            PhaseCurves::biped(1.0, FootSwing::new(0.1, 0.5), FootSwing::new(0.6, 0.5)).unwrap();
+        let lifts = p
+            .events(0.0, 3.0)
+            .filter(|e| e.kind == PhaseEventKind::LiftOff)
+            .count();
         assert_eq!(lifts, 6);
-        let left = p.events(0.05, 2.0).filter(|e| e.foot == LEFT && e.kind == PhaseEventKind::LiftOff).count();
+        let left = p
+            .events(0.05, 2.0)
+            .filter(|e| e.foot == LEFT && e.kind == PhaseEventKind::LiftOff)
+            .count();
         assert_eq!(left, 2);
     }
 
     #[test]
     fn events_half_open_interval() {
-        let p = PhaseCurves::biped(1.0, FootSwing::new(0.25, 0.5), FootSwing::new(0.75, 0.5)).unwrap();
+        let p =
+            PhaseCurves::biped(1.0, FootSwing::new(0.25, 0.5), FootSwing::new(0.75, 0.5)).unwrap();
         // (0.25, 0.75]: the right lifts at 0.75 as the left lands there; the left's own lift and the
         // right's landing at 0.25 are out.
         let ev: Vec<_> = p.events(0.25, 0.5).collect();

@@ -115,7 +115,10 @@ impl BipedPhaseParams {
 /// The swings of every foot of one clip, validated.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "PhaseCurvesData", into = "PhaseCurvesData"))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "PhaseCurvesData", into = "PhaseCurvesData")
+)]
 pub struct PhaseCurves {
     length: f32,
     looping: bool,
@@ -144,7 +147,11 @@ impl TryFrom<PhaseCurvesData> for PhaseCurves {
 #[cfg(feature = "serde")]
 impl From<PhaseCurves> for PhaseCurvesData {
     fn from(p: PhaseCurves) -> Self {
-        Self { length: p.length, looping: p.looping, feet: p.feet }
+        Self {
+            length: p.length,
+            looping: p.looping,
+            feet: p.feet,
+        }
     }
 }
 
@@ -173,7 +180,11 @@ impl PhaseCurves {
                 if !(s.lift_off.is_finite() && s.lift_off >= 0.0 && s.lift_off < length) {
                     return Err(PhaseError::BadLiftOff { foot, swing: i });
                 }
-                let fits = if looping { s.duration < length } else { s.lift_off + s.duration <= length };
+                let fits = if looping {
+                    s.duration < length
+                } else {
+                    s.lift_off + s.duration <= length
+                };
                 if !(s.duration.is_finite() && s.duration > 0.0 && fits) {
                     return Err(PhaseError::BadDuration { foot, swing: i });
                 }
@@ -188,12 +199,20 @@ impl PhaseCurves {
             if looping && swings.len() > 1 {
                 let (first, last) = (swings[0], swings[swings.len() - 1]);
                 if last.lift_off + last.duration > first.lift_off + length {
-                    return Err(PhaseError::Overlap { foot, swing: swings.len() - 1 });
+                    return Err(PhaseError::Overlap {
+                        foot,
+                        swing: swings.len() - 1,
+                    });
                 }
             }
         }
         let events = events::collect(length, looping, &feet);
-        Ok(Self { length, looping, feet, events })
+        Ok(Self {
+            length,
+            looping,
+            feet,
+            events,
+        })
     }
 
     /// A looping biped clip with one swing per foot ([`LEFT`] = 0, [`RIGHT`] = 1).
@@ -201,7 +220,11 @@ impl PhaseCurves {
     /// # Errors
     /// As [`PhaseCurves::new`].
     pub fn biped(length: f32, left: FootSwing, right: FootSwing) -> Result<Self, PhaseError> {
-        Self::new(length, true, alloc::vec![alloc::vec![left], alloc::vec![right]])
+        Self::new(
+            length,
+            true,
+            alloc::vec![alloc::vec![left], alloc::vec![right]],
+        )
     }
 
     /// Clip length, seconds.
@@ -242,7 +265,11 @@ impl PhaseCurves {
     /// [`events`](Self::events) reports every event exactly once.
     #[must_use]
     pub fn wrap_time(&self, time: f32) -> f32 {
-        if self.looping { wrap(time, self.length) } else { time.clamp(0.0, self.length) }
+        if self.looping {
+            wrap(time, self.length)
+        } else {
+            time.clamp(0.0, self.length)
+        }
     }
 
     /// The swing `foot` is in at clip time `time`, or `None` in stance.
@@ -258,8 +285,12 @@ impl PhaseCurves {
         let t = self.wrap_time(time);
         let check = |i: usize| {
             let s = swings[i];
-            let elapsed = if self.looping { wrap(t - s.lift_off, self.length) } else { t - s.lift_off };
-            (elapsed >= 0.0 && elapsed < s.duration).then(|| SwingProgress {
+            let elapsed = if self.looping {
+                wrap(t - s.lift_off, self.length)
+            } else {
+                t - s.lift_off
+            };
+            (elapsed >= 0.0 && elapsed < s.duration).then_some(SwingProgress {
                 swing: i,
                 elapsed,
                 remaining: s.duration - elapsed,
@@ -268,9 +299,17 @@ impl PhaseCurves {
         };
         let after = swings.partition_point(|s| s.lift_off <= t);
         // The latest swing that lifted at or before `t`, else (looping) the last one wrapping.
-        let candidate = if after > 0 { after - 1 } else if self.looping { swings.len() - 1 } else { return None };
+        let candidate = if after > 0 {
+            after - 1
+        } else if self.looping {
+            swings.len() - 1
+        } else {
+            return None;
+        };
         check(candidate).or_else(|| {
-            (self.looping && candidate != swings.len() - 1).then(|| check(swings.len() - 1)).flatten()
+            (self.looping && candidate != swings.len() - 1)
+                .then(|| check(swings.len() - 1))
+                .flatten()
         })
     }
 
@@ -296,8 +335,11 @@ impl PhaseCurves {
     /// The seed's `CurrentAnimTime` curve: keys `(0, 0)` and `(T, T)`.
     #[must_use]
     pub fn current_anim_time_curve(&self) -> FloatCurve {
-        FloatCurve::new(alloc::vec![Key::linear(0.0, 0.0), Key::linear(self.length, self.length)])
-            .expect("a positive finite length makes a valid curve")
+        FloatCurve::new(alloc::vec![
+            Key::linear(0.0, 0.0),
+            Key::linear(self.length, self.length)
+        ])
+        .expect("a positive finite length makes a valid curve")
     }
 
     /// The seed's `UptoDown` curve of `foot` (`L_UptoDown` for [`LEFT`], `R_UptoDown` for
@@ -335,7 +377,10 @@ impl PhaseCurves {
             }
         }
         if keys.last().is_some_and(|k| k.time < self.length) {
-            keys.push(Key::constant(self.length, self.remaining_swing(foot, self.length)));
+            keys.push(Key::constant(
+                self.length,
+                self.remaining_swing(foot, self.length),
+            ));
         }
         FloatCurve::new(keys).expect("validated swings make sorted finite keys")
     }
@@ -347,7 +392,12 @@ mod tests {
     use alloc::vec;
 
     fn seed() -> PhaseCurves {
-        PhaseCurves::biped(0.77, FootSwing::new(0.5, 0.385), FootSwing::new(0.115, 0.385)).unwrap()
+        PhaseCurves::biped(
+            0.77,
+            FootSwing::new(0.5, 0.385),
+            FootSwing::new(0.115, 0.385),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -377,25 +427,64 @@ mod tests {
 
     #[test]
     fn phase_refuses_bad_input() {
-        assert_eq!(PhaseCurves::new(0.0, true, vec![vec![]]).unwrap_err(), PhaseError::BadLength(0.0));
-        assert_eq!(PhaseCurves::new(1.0, true, vec![]).unwrap_err(), PhaseError::NoFeet);
-        assert_eq!(PhaseCurves::new(1.0, true, vec![vec![]; 5]).unwrap_err(), PhaseError::TooManyFeet(5));
+        assert_eq!(
+            PhaseCurves::new(0.0, true, vec![vec![]]).unwrap_err(),
+            PhaseError::BadLength(0.0)
+        );
+        assert_eq!(
+            PhaseCurves::new(1.0, true, vec![]).unwrap_err(),
+            PhaseError::NoFeet
+        );
+        assert_eq!(
+            PhaseCurves::new(1.0, true, vec![vec![]; 5]).unwrap_err(),
+            PhaseError::TooManyFeet(5)
+        );
         let bad = |s: FootSwing| PhaseCurves::new(1.0, true, vec![vec![s]]).unwrap_err();
-        assert_eq!(bad(FootSwing::new(1.0, 0.5)), PhaseError::BadLiftOff { foot: 0, swing: 0 });
-        assert_eq!(bad(FootSwing::new(f32::NAN, 0.5)), PhaseError::BadLiftOff { foot: 0, swing: 0 });
-        assert_eq!(bad(FootSwing::new(0.1, 1.0)), PhaseError::BadDuration { foot: 0, swing: 0 });
-        assert_eq!(bad(FootSwing::new(0.1, -0.1)), PhaseError::BadDuration { foot: 0, swing: 0 });
-        let overlap = PhaseCurves::new(1.0, false, vec![vec![FootSwing::new(0.1, 0.3), FootSwing::new(0.3, 0.2)]]);
-        assert_eq!(overlap.unwrap_err(), PhaseError::Overlap { foot: 0, swing: 1 });
-        let wrap = PhaseCurves::new(1.0, true, vec![vec![FootSwing::new(0.1, 0.3), FootSwing::new(0.8, 0.4)]]);
+        assert_eq!(
+            bad(FootSwing::new(1.0, 0.5)),
+            PhaseError::BadLiftOff { foot: 0, swing: 0 }
+        );
+        assert_eq!(
+            bad(FootSwing::new(f32::NAN, 0.5)),
+            PhaseError::BadLiftOff { foot: 0, swing: 0 }
+        );
+        assert_eq!(
+            bad(FootSwing::new(0.1, 1.0)),
+            PhaseError::BadDuration { foot: 0, swing: 0 }
+        );
+        assert_eq!(
+            bad(FootSwing::new(0.1, -0.1)),
+            PhaseError::BadDuration { foot: 0, swing: 0 }
+        );
+        let overlap = PhaseCurves::new(
+            1.0,
+            false,
+            vec![vec![FootSwing::new(0.1, 0.3), FootSwing::new(0.3, 0.2)]],
+        );
+        assert_eq!(
+            overlap.unwrap_err(),
+            PhaseError::Overlap { foot: 0, swing: 1 }
+        );
+        let wrap = PhaseCurves::new(
+            1.0,
+            true,
+            vec![vec![FootSwing::new(0.1, 0.3), FootSwing::new(0.8, 0.4)]],
+        );
         assert_eq!(wrap.unwrap_err(), PhaseError::Overlap { foot: 0, swing: 1 });
         let late = PhaseCurves::new(1.0, false, vec![vec![FootSwing::new(0.8, 0.3)]]);
-        assert_eq!(late.unwrap_err(), PhaseError::BadDuration { foot: 0, swing: 0 });
+        assert_eq!(
+            late.unwrap_err(),
+            PhaseError::BadDuration { foot: 0, swing: 0 }
+        );
     }
 
     #[test]
     fn phase_non_looping_take_has_every_step() {
-        let swings = vec![FootSwing::new(0.2, 0.4), FootSwing::new(1.0, 0.4), FootSwing::new(1.8, 0.4)];
+        let swings = vec![
+            FootSwing::new(0.2, 0.4),
+            FootSwing::new(1.0, 0.4),
+            FootSwing::new(1.8, 0.4),
+        ];
         let p = PhaseCurves::new(3.0, false, vec![swings]).unwrap();
         assert_eq!(p.swing_at(0, 1.1).unwrap().swing, 1);
         assert_eq!(p.remaining_swing(0, 0.1), 0.0);

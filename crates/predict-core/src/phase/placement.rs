@@ -59,14 +59,20 @@ impl PhasePlacement {
     #[must_use]
     pub fn biped(left_lift_fraction: f32) -> Self {
         let right = wrap(left_lift_fraction + 0.5, 1.0);
-        Self { swing_fraction: 0.5, lift: LiftRule::Fractions(alloc::vec![left_lift_fraction, right]) }
+        Self {
+            swing_fraction: 0.5,
+            lift: LiftRule::Fractions(alloc::vec![left_lift_fraction, right]),
+        }
     }
 
     /// Rules (a) and (b) for a biped: each foot lifts `offset_fraction` of the clip after its own
     /// sync marker (negative: before), each swinging for half the clip.
     #[must_use]
     pub fn biped_from_markers(offset_fraction: f32) -> Self {
-        Self { swing_fraction: 0.5, lift: LiftRule::MarkerOffsets(alloc::vec![offset_fraction, offset_fraction]) }
+        Self {
+            swing_fraction: 0.5,
+            lift: LiftRule::MarkerOffsets(alloc::vec![offset_fraction, offset_fraction]),
+        }
     }
 
     /// Rule (c) from a reference clip: the same lift-off fractions and swing fraction as the
@@ -75,22 +81,39 @@ impl PhasePlacement {
     pub fn matching(reference: &PhaseCurves) -> Self {
         let length = reference.length();
         let fractions = (0..reference.foot_count())
-            .map(|f| reference.swings(f).first().map_or(0.0, |s| s.lift_off / length))
+            .map(|f| {
+                reference
+                    .swings(f)
+                    .first()
+                    .map_or(0.0, |s| s.lift_off / length)
+            })
             .collect();
-        let swing_fraction = reference.swings(0).first().map_or(0.5, |s| s.duration / length);
-        Self { swing_fraction, lift: LiftRule::Fractions(fractions) }
+        let swing_fraction = reference
+            .swings(0)
+            .first()
+            .map_or(0.5, |s| s.duration / length);
+        Self {
+            swing_fraction,
+            lift: LiftRule::Fractions(fractions),
+        }
     }
 
     /// Rule (b) from a reference clip and its markers: the same offset from each foot's marker.
     ///
     /// # Errors
     /// [`PhaseError::MissingMarker`] if a foot of `reference` has no marker.
-    pub fn matching_markers(reference: &PhaseCurves, markers: &[SyncMarker]) -> Result<Self, PhaseError> {
+    pub fn matching_markers(
+        reference: &PhaseCurves,
+        markers: &[SyncMarker],
+    ) -> Result<Self, PhaseError> {
         let length = reference.length();
         let mut offsets = Vec::with_capacity(reference.foot_count());
         for foot in 0..reference.foot_count() {
             let marker = marker_of(markers, foot)?;
-            let lift = reference.swings(foot).first().map_or(marker, |s| s.lift_off);
+            let lift = reference
+                .swings(foot)
+                .first()
+                .map_or(marker, |s| s.lift_off);
             // Offsets in (−0.5, 0.5]: the nearest way round the loop.
             let mut offset = wrap((lift - marker) / length, 1.0);
             if offset > 0.5 {
@@ -98,8 +121,14 @@ impl PhasePlacement {
             }
             offsets.push(offset);
         }
-        let swing_fraction = reference.swings(0).first().map_or(0.5, |s| s.duration / length);
-        Ok(Self { swing_fraction, lift: LiftRule::MarkerOffsets(offsets) })
+        let swing_fraction = reference
+            .swings(0)
+            .first()
+            .map_or(0.5, |s| s.duration / length);
+        Ok(Self {
+            swing_fraction,
+            lift: LiftRule::MarkerOffsets(offsets),
+        })
     }
 
     /// The looping phases of a clip of `length` seconds with `markers`, by this placement.
@@ -128,16 +157,25 @@ impl PhasePlacement {
             let (m0, m1) = (marker_of(markers, 0)?, marker_of(markers, 1)?);
             let spacing = wrap((m1 - m0) / length, 1.0);
             if (spacing - 0.5).abs() > 0.02 {
-                return Err(PhaseError::MarkersNotAlternating { spacing_fraction: spacing });
+                return Err(PhaseError::MarkersNotAlternating {
+                    spacing_fraction: spacing,
+                });
             }
         }
         let mut feet = Vec::with_capacity(values.len());
         for (foot, &v) in values.iter().enumerate() {
-            let base = if by_marker { marker_of(markers, foot)? / length } else { 0.0 };
+            let base = if by_marker {
+                marker_of(markers, foot)? / length
+            } else {
+                0.0
+            };
             let lift = wrap(base + v, 1.0) * length;
             // Rounding can put `lift` a hair below `length`'s successor; keep it inside the clip.
             let lift = if lift >= length { 0.0 } else { lift };
-            feet.push(alloc::vec![FootSwing::new(lift, self.swing_fraction * length)]);
+            feet.push(alloc::vec![FootSwing::new(
+                lift,
+                self.swing_fraction * length
+            )]);
         }
         PhaseCurves::new(length, true, feet)
     }
@@ -167,10 +205,17 @@ mod tests {
     #[test]
     fn placement_marker_offset_seed_wording() {
         // Clip A: left marker at 30 %, left lift at 20 %: offset −10 %. Clip B keeps it.
-        let a = PhaseCurves::biped(1.0, FootSwing::new(0.2, 0.5), FootSwing::new(0.7, 0.5)).unwrap();
-        let ma = [SyncMarker { foot: 0, time: 0.3 }, SyncMarker { foot: 1, time: 0.8 }];
+        let a =
+            PhaseCurves::biped(1.0, FootSwing::new(0.2, 0.5), FootSwing::new(0.7, 0.5)).unwrap();
+        let ma = [
+            SyncMarker { foot: 0, time: 0.3 },
+            SyncMarker { foot: 1, time: 0.8 },
+        ];
         let rule = PhasePlacement::matching_markers(&a, &ma).unwrap();
-        let mb = [SyncMarker { foot: 0, time: 0.6 }, SyncMarker { foot: 1, time: 1.6 }];
+        let mb = [
+            SyncMarker { foot: 0, time: 0.6 },
+            SyncMarker { foot: 1, time: 1.6 },
+        ];
         let b = rule.place(2.0, &mb).unwrap();
         assert!((b.swings(LEFT)[0].lift_off - 0.4).abs() < 1e-5);
         assert!((b.swings(RIGHT)[0].lift_off - 1.4).abs() < 1e-5);
@@ -179,10 +224,23 @@ mod tests {
     #[test]
     fn placement_refuses_bad_markers() {
         let rule = PhasePlacement::biped_from_markers(-0.1);
-        assert_eq!(rule.place(1.0, &[SyncMarker { foot: 0, time: 0.3 }]).unwrap_err(), PhaseError::MissingMarker { foot: 1 });
-        let close = [SyncMarker { foot: 0, time: 0.3 }, SyncMarker { foot: 1, time: 0.5 }];
-        assert!(matches!(rule.place(1.0, &close).unwrap_err(), PhaseError::MarkersNotAlternating { .. }));
+        assert_eq!(
+            rule.place(1.0, &[SyncMarker { foot: 0, time: 0.3 }])
+                .unwrap_err(),
+            PhaseError::MissingMarker { foot: 1 }
+        );
+        let close = [
+            SyncMarker { foot: 0, time: 0.3 },
+            SyncMarker { foot: 1, time: 0.5 },
+        ];
+        assert!(matches!(
+            rule.place(1.0, &close).unwrap_err(),
+            PhaseError::MarkersNotAlternating { .. }
+        ));
         let nan = PhasePlacement::biped(f32::NAN);
-        assert_eq!(nan.place(1.0, &[]).unwrap_err(), PhaseError::BadPlacement { foot: 0 });
+        assert_eq!(
+            nan.place(1.0, &[]).unwrap_err(),
+            PhaseError::BadPlacement { foot: 0 }
+        );
     }
 }

@@ -22,7 +22,9 @@ impl BruteForceTerrain {
     /// # Errors
     /// As [`TriangleTerrain::new`](super::TriangleTerrain::new).
     pub fn new(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<Self, TerrainError> {
-        Ok(Self { mesh: Mesh::new(vertices, triangles)?.0 })
+        Ok(Self {
+            mesh: Mesh::new(vertices, triangles)?.0,
+        })
     }
 
     pub(crate) fn from_mesh(mesh: Mesh) -> Self {
@@ -36,11 +38,11 @@ impl Terrain for BruteForceTerrain {
         let mut best: Option<SweepHit> = None;
         let mut limit = q.max_distance;
         for i in 0..self.mesh.triangles.len() {
-            if let Some(h) = q.test(&self.mesh.triangle(i), limit) {
-                if best.is_none_or(|b| h.toi < b.time_of_impact) {
-                    limit = h.toi;
-                    best = Some(SweepHit::from_local(&h, q.origin, i as u32));
-                }
+            if let Some(h) = q.test(&self.mesh.triangle(i), limit)
+                && best.is_none_or(|b| h.toi < b.time_of_impact)
+            {
+                limit = h.toi;
+                best = Some(SweepHit::from_local(&h, q.origin, i as u32));
             }
         }
         Ok(best)
@@ -51,17 +53,21 @@ impl Terrain for BruteForceTerrain {
         let mut best: Option<(f32, bool, u32)> = None;
         let mut limit = q.max_distance;
         for i in 0..self.mesh.triangles.len() {
-            if let Some((d, back)) = q.test(&self.mesh.triangle(i), limit) {
-                if best.is_none_or(|(bd, _, _)| d < bd) {
-                    limit = d;
-                    best = Some((d, back, i as u32));
-                }
+            if let Some((d, back)) = q.test(&self.mesh.triangle(i), limit)
+                && best.is_none_or(|(bd, _, _)| d < bd)
+            {
+                limit = d;
+                best = Some((d, back, i as u32));
             }
         }
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }
 
-    fn profile(&self, query: &ProfileQuery, out: &mut [Option<SweepHit>]) -> Result<(), TerrainError> {
+    fn profile(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<SweepHit>],
+    ) -> Result<(), TerrainError> {
         query.validate(out.len())?;
         for (i, o) in out.iter_mut().enumerate().take(query.count) {
             *o = self.sweep_box(&query.sweep(i))?;

@@ -19,6 +19,11 @@ pub(crate) struct Node {
     pub(crate) count: u32,
 }
 
+/// Two sibling nodes in one 64-byte cache line. The root sits alone in the first pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct Pair([Node; 2]);
+
 /// Entries kept on the stack before the traversal spills to the heap. Trees deeper than this
 /// (only degenerate ones) still traverse correctly; they allocate.
 const INLINE_STACK: usize = 64;
@@ -33,7 +38,11 @@ struct Stack<T: Copy + Default> {
 impl<T: Copy + Default> Stack<T> {
     #[inline]
     fn new() -> Self {
-        Self { inline: [T::default(); INLINE_STACK], len: 0, spill: Vec::new() }
+        Self {
+            inline: [T::default(); INLINE_STACK],
+            len: 0,
+            spill: Vec::new(),
+        }
     }
     #[inline]
     fn push(&mut self, v: T) {
@@ -50,7 +59,11 @@ impl<T: Copy + Default> Stack<T> {
             return None;
         }
         self.len -= 1;
-        if self.len < INLINE_STACK { Some(self.inline[self.len]) } else { self.spill.pop() }
+        if self.len < INLINE_STACK {
+            Some(self.inline[self.len])
+        } else {
+            self.spill.pop()
+        }
     }
 }
 
@@ -64,7 +77,10 @@ impl<T: Copy + Default> Stack<T> {
 #[derive(Clone, Debug)]
 pub struct TriangleTerrain {
     mesh: Mesh,
-    nodes: Vec<Node>,
+    /// Node `i` is `nodes[i / 2].0[i % 2]`; node 0 is the root, node 1 unused padding, so every
+    /// sibling pair shares a cache line.
+    nodes: Vec<Pair>,
+    node_count: usize,
     depth: usize,
     skipped: usize,
 }
@@ -89,11 +105,22 @@ impl TriangleTerrain {
         const LEAF: usize = 4;
         let n = mesh.triangles.len();
         if n == 0 {
-            return Self { mesh, nodes: Vec::new(), depth: 0, skipped };
+            return Self {
+                mesh,
+                nodes: Vec::new(),
+                node_count: 0,
+                depth: 0,
+                skipped,
+            };
         }
         let centroid = |i: u32| mesh.triangle(i as usize).iter().copied().sum::<Vec3>() / 3.0;
         let mut order: Vec<u32> = (0..n as u32).collect();
-        let mut nodes = alloc::vec![Node { min: Vec3::ZERO, first: 0, max: Vec3::ZERO, count: 0 }];
+        let mut nodes = alloc::vec![Node {
+            min: Vec3::ZERO,
+            first: 0,
+            max: Vec3::ZERO,
+            count: 0
+        }];
         let mut work = alloc::vec![(0usize, 0usize, n)];
         while let Some((ni, start, end)) = work.pop() {
             let (mut min, mut max) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
@@ -108,24 +135,40 @@ impl TriangleTerrain {
                 cmax = cmax.max(c);
             }
             if end - start <= LEAF {
-                nodes[ni] = Node { min, first: start as u32, max, count: (end - start) as u32 };
+                nodes[ni] = Node {
+                    min,
+                    first: start as u32,
+                    max,
+                    count: (end - start) as u32,
+                };
                 continue;
             }
             let extent = cmax - cmin;
-            let axis = if extent.x >= extent.y && extent.x >= extent.z { 0 } else if extent.y >= extent.z { 1 } else { 2 };
+            let axis = if extent.x >= extent.y && extent.x >= extent.z {
+                0
+            } else if extent.y >= extent.z {
+                1
+            } else {
+                2
+            };
             let mid = (start + end) / 2;
-            order[start..end].select_nth_unstable_by(mid - start, |&a, &b| centroid(a)[axis].total_cmp(&centroid(b)[axis]));
+            order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
+                centroid(a)[axis].total_cmp(&centroid(b)[axis])
+            });
             let first = nodes.len();
-            nodes[ni] = Node { min, first: first as u32, max, count: 0 };
+            nodes[ni] = Node {
+                min,
+                first: first as u32,
+                max,
+                count: 0,
+            };
             nodes.push(nodes[ni]);
             nodes.push(nodes[ni]);
             work.push((first, start, mid));
             work.push((first + 1, mid, end));
         }
-        let triangles = order.iter().map(|&i| mesh.triangles[i as usize]).collect();
-        let mesh = Mesh { vertices: mesh.vertices, triangles };
-        let depth = tree_depth(&nodes);
-        Self { mesh, nodes, depth, skipped }
+        let (nodes, mesh) = relayout(&nodes, &order, mesh);
+        Self::from_nodes(nodes, mesh, skipped)
     }
 
     #[cfg(feature = "obvhs")]
@@ -134,34 +177,61 @@ impl TriangleTerrain {
         use obvhs::triangle::Triangle;
 
         if mesh.triangles.is_empty() {
-            return Self { mesh, nodes: Vec::new(), depth: 0, skipped };
+            return Self {
+                mesh,
+                nodes: Vec::new(),
+                node_count: 0,
+                depth: 0,
+                skipped,
+            };
         }
         let tris: Vec<Triangle> = (0..mesh.triangles.len())
             .map(|i| {
                 let [a, b, c] = mesh.triangle(i);
-                Triangle { v0: a.into(), v1: b.into(), v2: c.into() }
+                Triangle {
+                    v0: a.into(),
+                    v1: b.into(),
+                    v2: c.into(),
+                }
             })
             .collect();
         let mut params = BvhBuildParams::fast_build();
         params.max_prims_per_leaf = 8;
-        let bvh = obvhs::bvh2::builder::build_bvh2_from_tris(&tris, params, &mut core::time::Duration::default());
-        let mut nodes = Vec::with_capacity(bvh.nodes.len());
-        let mut order = Vec::with_capacity(mesh.triangles.len());
-        for n in &bvh.nodes {
-            let (min, max) = (Vec3::from(n.aabb.min), Vec3::from(n.aabb.max));
-            if n.prim_count == 0 {
-                nodes.push(Node { min, first: n.first_index, max, count: 0 });
-            } else {
-                let first = order.len() as u32;
-                let start = n.first_index as usize;
-                order.extend_from_slice(&bvh.primitive_indices[start..start + n.prim_count as usize]);
-                nodes.push(Node { min, first, max, count: n.prim_count });
-            }
-        }
-        let triangles = order.iter().map(|&i| mesh.triangles[i as usize]).collect();
-        let mesh = Mesh { vertices: mesh.vertices, triangles };
+        let bvh = obvhs::bvh2::builder::build_bvh2_from_tris(
+            &tris,
+            params,
+            &mut core::time::Duration::default(),
+        );
+        let nodes: Vec<Node> = bvh
+            .nodes
+            .iter()
+            .map(|n| Node {
+                min: Vec3::from(n.aabb.min),
+                first: n.first_index,
+                max: Vec3::from(n.aabb.max),
+                count: n.prim_count,
+            })
+            .collect();
+        let (nodes, mesh) = relayout(&nodes, &bvh.primitive_indices, mesh);
+        Self::from_nodes(nodes, mesh, skipped)
+    }
+
+    fn from_nodes(nodes: Vec<Node>, mesh: Mesh, skipped: usize) -> Self {
         let depth = tree_depth(&nodes);
-        Self { mesh, nodes, depth, skipped }
+        let node_count = nodes.len() - 1;
+        let pairs = nodes.chunks_exact(2).map(|c| Pair([c[0], c[1]])).collect();
+        Self {
+            mesh,
+            nodes: pairs,
+            node_count,
+            depth,
+            skipped,
+        }
+    }
+
+    #[inline]
+    fn node(&self, i: u32) -> &Node {
+        &self.nodes[(i >> 1) as usize].0[(i & 1) as usize]
     }
 
     /// The vertices, world space.
@@ -200,19 +270,19 @@ impl TriangleTerrain {
     /// Number of BVH nodes.
     #[must_use]
     pub fn node_count(&self) -> usize {
-        self.nodes.len()
+        self.node_count
     }
 
     /// Bytes the BVH takes beyond the vertex and index data.
     #[must_use]
     pub fn bvh_bytes(&self) -> usize {
-        self.nodes.len() * core::mem::size_of::<Node>()
+        self.nodes.len() * core::mem::size_of::<Pair>()
     }
 
     /// The world-space bounds `(min, max)` of all triangles, or `None` when empty.
     #[must_use]
     pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        self.nodes.first().map(|n| (n.min, n.max))
+        self.nodes.first().map(|p| (p.0[0].min, p.0[0].max))
     }
 
     /// The same triangles, in the same order, answered by brute force: the test oracle.
@@ -226,7 +296,68 @@ impl TriangleTerrain {
     }
 }
 
+/// Lays a tree out for cache locality: nodes in depth-first order (siblings stay adjacent),
+/// triangles in leaf order, and vertices in order of first use by those triangles.
+///
+/// `prims` maps a leaf's `first .. first + count` range to input triangle indices.
+fn relayout(old: &[Node], prims: &[u32], mesh: Mesh) -> (Vec<Node>, Mesh) {
+    let mut nodes = Vec::with_capacity(old.len() + 1);
+    let mut triangles = Vec::with_capacity(mesh.triangles.len());
+    // The root, then a padding node so that every sibling pair starts at an even index.
+    nodes.push(old[0]);
+    nodes.push(Node {
+        min: Vec3::ZERO,
+        first: 0,
+        max: Vec3::ZERO,
+        count: 0,
+    });
+    // (old index, new index), left child popped first.
+    let mut stack = alloc::vec![(0usize, 0usize)];
+    while let Some((o, k)) = stack.pop() {
+        let n = old[o];
+        if n.count > 0 {
+            let first = triangles.len() as u32;
+            let range = n.first as usize..(n.first + n.count) as usize;
+            triangles.extend(prims[range].iter().map(|&t| mesh.triangles[t as usize]));
+            nodes[k] = Node { first, ..n };
+        } else {
+            let pair = nodes.len();
+            nodes.push(old[n.first as usize]);
+            nodes.push(old[n.first as usize + 1]);
+            nodes[k] = Node {
+                first: pair as u32,
+                ..n
+            };
+            stack.push((n.first as usize + 1, pair + 1));
+            stack.push((n.first as usize, pair));
+        }
+    }
+    // Vertices in first-use order; unused vertices are dropped.
+    let mut remap = alloc::vec![u32::MAX; mesh.vertices.len()];
+    let mut vertices = Vec::with_capacity(mesh.vertices.len());
+    for t in &mut triangles {
+        for v in t.iter_mut() {
+            let r = &mut remap[*v as usize];
+            if *r == u32::MAX {
+                *r = vertices.len() as u32;
+                vertices.push(mesh.vertices[*v as usize]);
+            }
+            *v = *r;
+        }
+    }
+    (
+        nodes,
+        Mesh {
+            vertices,
+            triangles,
+        },
+    )
+}
+
 fn tree_depth(nodes: &[Node]) -> usize {
+    if nodes.is_empty() {
+        return 0;
+    }
     let mut max = 0;
     let mut stack = alloc::vec![(0usize, 1usize)];
     while let Some((i, d)) = stack.pop() {
@@ -249,28 +380,28 @@ impl Terrain for TriangleTerrain {
         let mut best: Option<(super::narrow::LocalHit, u32)> = None;
         let mut limit = q.max_distance;
         let mut stack: Stack<(u32, f32)> = Stack::new();
-        if let Some(t) = q.enter(self.nodes[0].min, self.nodes[0].max, limit) {
+        if let Some(t) = q.enter(self.node(0).min, self.node(0).max, limit) {
             stack.push((0, t));
         }
         while let Some((i, t)) = stack.pop() {
             if t > limit {
                 continue;
             }
-            let node = &self.nodes[i as usize];
+            let node = self.node(i);
             if node.count > 0 {
                 for tri in self.leaf(node) {
-                    if let Some(h) = q.test(&self.mesh.triangle(tri), limit) {
-                        if best.is_none_or(|(b, _)| h.toi < b.toi) {
-                            limit = h.toi;
-                            best = Some((h, tri as u32));
-                        }
+                    if let Some(h) = q.test(&self.mesh.triangle(tri), limit)
+                        && best.is_none_or(|(b, _)| h.toi < b.toi)
+                    {
+                        limit = h.toi;
+                        best = Some((h, tri as u32));
                     }
                 }
                 continue;
             }
             let (a, b) = (node.first, node.first + 1);
-            let ta = q.enter(self.nodes[a as usize].min, self.nodes[a as usize].max, limit);
-            let tb = q.enter(self.nodes[b as usize].min, self.nodes[b as usize].max, limit);
+            let ta = q.enter(self.node(a).min, self.node(a).max, limit);
+            let tb = q.enter(self.node(b).min, self.node(b).max, limit);
             // Push the farther child first so the nearer one is visited first.
             match (ta, tb) {
                 (Some(ta), Some(tb)) if ta <= tb => {
@@ -297,28 +428,28 @@ impl Terrain for TriangleTerrain {
         let mut best: Option<(f32, bool, u32)> = None;
         let mut limit = q.max_distance;
         let mut stack: Stack<(u32, f32)> = Stack::new();
-        if let Some(t) = q.enter(self.nodes[0].min, self.nodes[0].max, limit) {
+        if let Some(t) = q.enter(self.node(0).min, self.node(0).max, limit) {
             stack.push((0, t));
         }
         while let Some((i, t)) = stack.pop() {
             if t > limit {
                 continue;
             }
-            let node = &self.nodes[i as usize];
+            let node = self.node(i);
             if node.count > 0 {
                 for tri in self.leaf(node) {
-                    if let Some((d, back)) = q.test(&self.mesh.triangle(tri), limit) {
-                        if best.is_none_or(|(bd, _, _)| d < bd) {
-                            limit = d;
-                            best = Some((d, back, tri as u32));
-                        }
+                    if let Some((d, back)) = q.test(&self.mesh.triangle(tri), limit)
+                        && best.is_none_or(|(bd, _, _)| d < bd)
+                    {
+                        limit = d;
+                        best = Some((d, back, tri as u32));
                     }
                 }
                 continue;
             }
             let (a, b) = (node.first, node.first + 1);
-            let ta = q.enter(self.nodes[a as usize].min, self.nodes[a as usize].max, limit);
-            let tb = q.enter(self.nodes[b as usize].min, self.nodes[b as usize].max, limit);
+            let ta = q.enter(self.node(a).min, self.node(a).max, limit);
+            let tb = q.enter(self.node(b).min, self.node(b).max, limit);
             match (ta, tb) {
                 (Some(ta), Some(tb)) if ta <= tb => {
                     stack.push((b, tb));
@@ -336,82 +467,158 @@ impl Terrain for TriangleTerrain {
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }
 
-    fn profile(&self, query: &ProfileQuery, out: &mut [Option<SweepHit>]) -> Result<(), TerrainError> {
+    fn profile(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<SweepHit>],
+    ) -> Result<(), TerrainError> {
         query.validate(out.len())?;
         let n = query.count;
         out[..n].fill(None);
         if self.nodes.is_empty() || n == 0 {
             return Ok(());
         }
-        let mut sweeps = [None; MAX_PROFILE_SAMPLES];
-        for (i, s) in sweeps.iter_mut().enumerate().take(n) {
-            *s = Some(PreparedSweep::new(&query.sweep(i))?);
-        }
-        let mut best: [Option<(super::narrow::LocalHit, u32)>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
-        let mut limits = [0.0f32; MAX_PROFILE_SAMPLES];
+        let first = PreparedSweep::new(&query.sweep(0))?;
+        let (ax, az, half) = first.frame();
+        let origin = query.start;
+        // Every box shares the yaw and size: one frame for all, boxes differ by an offset in it.
+        let mut offsets = [Vec3::ZERO; MAX_PROFILE_SAMPLES];
+        let mut bottoms = [0.0f32; MAX_PROFILE_SAMPLES]; // world height of each box's bottom
+        let (mut lmin, mut lmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union in the box frame
+        let (mut wmin, mut wmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union centres, world
         for i in 0..n {
-            limits[i] = query.max_distance;
+            let c = query.sweep(i).center;
+            let d = c - origin;
+            offsets[i] = Vec3::new(d.dot(ax), d.y, d.dot(az));
+            bottoms[i] = c.y - half.y;
+            lmin = lmin.min(offsets[i]);
+            lmax = lmax.max(offsets[i]);
+            wmin = wmin.min(c);
+            wmax = wmax.max(c);
         }
-        // Which boxes still need a node: bit i set when box i may hit inside it before its best.
-        let mask_of = |node: &Node, mask: u32, limits: &[f32; MAX_PROFILE_SAMPLES]| -> u32 {
-            let mut out = 0;
-            let mut m = mask;
-            while m != 0 {
-                let i = m.trailing_zeros() as usize;
-                m &= m - 1;
-                if let Some(s) = &sweeps[i] {
-                    if s.enter(node.min, node.max, limits[i]).is_some() {
-                        out |= 1 << i;
-                    }
-                }
-            }
-            out
+        let step = if n > 1 {
+            (offsets[n - 1] - offsets[0]) / (n - 1) as f32
+        } else {
+            Vec3::ZERO
         };
-        let all = if n == 32 { u32::MAX } else { (1u32 << n) - 1 };
+        let aabb_half = Vec3::new(
+            half.x * ax.x.abs() + half.z * az.x.abs(),
+            half.y,
+            half.x * ax.z.abs() + half.z * az.z.abs(),
+        );
+        let grow = Vec3::splat(1e-4);
+        let (umin, umax) = (wmin - aabb_half - grow, wmax + aabb_half + grow);
+        let top = wmax.y + half.y;
+        let (lx, lz) = (
+            (lmin.x - half.x - 1e-4, lmax.x + half.x + 1e-4),
+            (lmin.z - half.z - 1e-4, lmax.z + half.z + 1e-4),
+        );
+        let mut limits = [query.max_distance; MAX_PROFILE_SAMPLES];
+        let mut best: [Option<(super::narrow::LocalHit, u32)>; MAX_PROFILE_SAMPLES] =
+            [None; MAX_PROFILE_SAMPLES];
+        // Lowest height any box can still improve on; nodes wholly below it are skipped.
+        let floor_of = |limits: &[f32; MAX_PROFILE_SAMPLES]| {
+            (0..n)
+                .map(|i| bottoms[i] - limits[i])
+                .fold(f32::INFINITY, f32::min)
+        };
+        let mut floor = floor_of(&limits);
+        let visit = |node: &Node, floor: f32| -> bool {
+            if node.min.x > umax.x
+                || node.max.x < umin.x
+                || node.min.z > umax.z
+                || node.max.z < umin.z
+            {
+                return false;
+            }
+            if node.max.y < floor - 1e-4 || node.min.y > top + 1e-4 {
+                return false;
+            }
+            // The node's AABB against the boxes' union on the box frame's own axes.
+            let c = (node.min + node.max) * 0.5 - origin;
+            let e = (node.max - node.min) * 0.5;
+            let (cu, eu) = (c.x * ax.x + c.z * ax.z, e.x * ax.x.abs() + e.z * ax.z.abs());
+            let (cw, ew) = (c.x * az.x + c.z * az.z, e.x * az.x.abs() + e.z * az.z.abs());
+            cu - eu <= lx.1 && cu + eu >= lx.0 && cw - ew <= lz.1 && cw + ew >= lz.0
+        };
         let mut stack: Stack<(u32, u32)> = Stack::new();
-        let root_mask = mask_of(&self.nodes[0], all, &limits);
-        if root_mask != 0 {
-            stack.push((0, root_mask));
+        if visit(self.node(0), floor) {
+            stack.push((0, 0));
         }
-        while let Some((i, mask)) = stack.pop() {
-            let node = &self.nodes[i as usize];
-            // Limits shrink while we traverse: re-check the boxes this node was pushed for.
-            let mask = mask_of(node, mask, &limits);
-            if mask == 0 {
-                continue;
+        while let Some((i, _)) = stack.pop() {
+            let node = self.node(i);
+            if node.max.y < floor - 1e-4 {
+                continue; // the floor rose since this node was pushed
             }
             if node.count > 0 {
                 for tri in self.leaf(node) {
                     let corners = self.mesh.triangle(tri);
-                    let mut m = mask;
-                    while m != 0 {
-                        let b = m.trailing_zeros() as usize;
-                        m &= m - 1;
-                        let Some(s) = &sweeps[b] else { continue };
-                        if let Some(h) = s.test(&corners, limits[b]) {
-                            if best[b].is_none_or(|(old, _)| h.toi < old.toi) {
-                                limits[b] = h.toi;
-                                best[b] = Some((h, tri as u32));
-                            }
+                    if corners[0].y.max(corners[1].y).max(corners[2].y) < floor {
+                        continue;
+                    }
+                    let local = super::narrow::to_box_frame(&corners.map(|p| p - origin), ax, az);
+                    // Boxes sit at `offsets[0] + i·step`: only those whose footprint can overlap
+                    // the triangle's footprint bounds need the narrow phase.
+                    let (lo, hi) = (
+                        local[0].min(local[1]).min(local[2]),
+                        local[0].max(local[1]).max(local[2]),
+                    );
+                    let (mut i0, mut i1) = (0.0f32, (n - 1) as f32);
+                    for (o, st, l, h, e) in [
+                        (offsets[0].x, step.x, lo.x, hi.x, half.x),
+                        (offsets[0].z, step.z, lo.z, hi.z, half.z),
+                    ] {
+                        if st.abs() > 1e-6 {
+                            let (a, b) = ((l - e - o) / st, (h + e - o) / st);
+                            i0 = i0.max(a.min(b) - 1e-3);
+                            i1 = i1.min(a.max(b) + 1e-3);
+                        } else if l - e > o + 1e-4 || h + e < o - 1e-4 {
+                            i1 = -1.0;
                         }
+                    }
+                    if i0 > i1 {
+                        continue;
+                    }
+                    let mut changed = false;
+                    for b in (i0.ceil() as usize)..=(i1.floor().min((n - 1) as f32) as usize) {
+                        let t = local.map(|p| p - offsets[b]);
+                        if let Some(h) = super::narrow::sweep_down_local(&t, half, limits[b])
+                            && best[b].is_none_or(|(old, _)| h.toi < old.toi)
+                        {
+                            limits[b] = h.toi;
+                            best[b] = Some((h, tri as u32));
+                            changed = true;
+                        }
+                    }
+                    if changed {
+                        floor = floor_of(&limits);
                     }
                 }
                 continue;
             }
             let (a, b) = (node.first, node.first + 1);
-            let (na, nb) = (&self.nodes[a as usize], &self.nodes[b as usize]);
-            // Downward sweeps meet higher nodes first.
-            if na.max.y >= nb.max.y {
-                stack.push((b, mask));
-                stack.push((a, mask));
-            } else {
-                stack.push((a, mask));
-                stack.push((b, mask));
+            let (na, nb) = (self.node(a), self.node(b));
+            let (va, vb) = (visit(na, floor), visit(nb, floor));
+            // Downward sweeps meet higher nodes first: push the lower one first.
+            match (va, vb) {
+                (true, true) if na.max.y >= nb.max.y => {
+                    stack.push((b, 0));
+                    stack.push((a, 0));
+                }
+                (true, true) => {
+                    stack.push((a, 0));
+                    stack.push((b, 0));
+                }
+                (true, false) => stack.push((a, 0)),
+                (false, true) => stack.push((b, 0)),
+                (false, false) => {}
             }
         }
         for i in 0..n {
-            if let (Some((h, tri)), Some(s)) = (best[i], &sweeps[i]) {
-                out[i] = Some(SweepHit::from_local(&h, s.origin, tri));
+            if let Some((mut h, tri)) = best[i] {
+                let c = query.sweep(i).center;
+                h.point = super::narrow::from_box_frame(h.point, ax, az);
+                out[i] = Some(SweepHit::from_local(&h, c, tri));
             }
         }
         Ok(())

@@ -68,28 +68,50 @@ pub enum GltfTerrainError {
 impl fmt::Display for GltfTerrainError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Read { path, message } => write!(f, "{}: cannot read glTF: {message}", path.display()),
-            Self::NoPositions { path, mesh, primitive } => {
-                write!(f, "{}: mesh {mesh} primitive {primitive} has no POSITION attribute", path.display())
+            Self::Read { path, message } => {
+                write!(f, "{}: cannot read glTF: {message}", path.display())
             }
-            Self::NonFiniteVertex { path, mesh, primitive, vertex } => write!(
+            Self::NoPositions {
+                path,
+                mesh,
+                primitive,
+            } => {
+                write!(
+                    f,
+                    "{}: mesh {mesh} primitive {primitive} has no POSITION attribute",
+                    path.display()
+                )
+            }
+            Self::NonFiniteVertex {
+                path,
+                mesh,
+                primitive,
+                vertex,
+            } => write!(
                 f,
                 "{}: mesh {mesh} primitive {primitive} vertex {vertex} is not finite",
                 path.display()
             ),
-            Self::IndexOutOfRange { path, mesh, primitive, index } => write!(
+            Self::IndexOutOfRange {
+                path,
+                mesh,
+                primitive,
+                index,
+            } => write!(
                 f,
                 "{}: mesh {mesh} primitive {primitive} index {index} points past its vertices",
                 path.display()
             ),
-            Self::NoTriangles { path } => write!(f, "{}: the scene has no triangles", path.display()),
+            Self::NoTriangles { path } => {
+                write!(f, "{}: the scene has no triangles", path.display())
+            }
             Self::Terrain { path, source } => write!(f, "{}: {source}", path.display()),
         }
     }
 }
 
-impl std::error::Error for GltfTerrainError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+impl core::error::Error for GltfTerrainError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
         match self {
             Self::Terrain { source, .. } => Some(source),
             _ => None,
@@ -104,25 +126,34 @@ impl std::error::Error for GltfTerrainError {
 /// # Errors
 /// [`GltfTerrainError`] naming the file, and for mesh problems the mesh and primitive.
 pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTerrainError> {
-    let (doc, buffers, _) = gltf::import(path)
-        .map_err(|e| GltfTerrainError::Read { path: path.to_path_buf(), message: e.to_string() })?;
+    let (doc, buffers, _) = gltf::import(path).map_err(|e| GltfTerrainError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
-    let mut visit: Vec<(gltf::Node<'_>, Mat4)> = match doc.default_scene().or_else(|| doc.scenes().next()) {
-        Some(scene) => scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
-        None => doc.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
-    };
+    let mut visit: Vec<(gltf::Node<'_>, Mat4)> =
+        match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(scene) => scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
+            None => doc.nodes().map(|n| (n, Mat4::IDENTITY)).collect(),
+        };
     while let Some((node, parent)) = visit.pop() {
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         for child in node.children() {
             visit.push((child, world));
         }
         let Some(mesh) = node.mesh() else { continue };
-        let mesh_name = mesh.name().map_or_else(|| alloc::format!("#{}", mesh.index()), ToString::to_string);
+        let mesh_name = mesh
+            .name()
+            .map_or_else(|| alloc::format!("#{}", mesh.index()), ToString::to_string);
         for (pi, prim) in mesh.primitives().enumerate() {
             let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
             let Some(positions) = reader.read_positions() else {
-                return Err(GltfTerrainError::NoPositions { path: path.to_path_buf(), mesh: mesh_name, primitive: pi });
+                return Err(GltfTerrainError::NoPositions {
+                    path: path.to_path_buf(),
+                    mesh: mesh_name,
+                    primitive: pi,
+                });
             };
             let base = vertices.len() as u32;
             let mut count = 0u32;
@@ -154,7 +185,11 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
             // A mirroring transform flips the winding; undo it so front faces stay front faces.
             let flip = world.determinant() < 0.0;
             let mut push = |a: u32, b: u32, c: u32| {
-                let t = if flip { [base + a, base + c, base + b] } else { [base + a, base + b, base + c] };
+                let t = if flip {
+                    [base + a, base + c, base + b]
+                } else {
+                    [base + a, base + b, base + c]
+                };
                 triangles.push(t);
             };
             match prim.mode() {
@@ -165,7 +200,11 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
                 }
                 gltf::mesh::Mode::TriangleStrip => {
                     for (k, w) in indices.windows(3).enumerate() {
-                        if k % 2 == 0 { push(w[0], w[1], w[2]) } else { push(w[1], w[0], w[2]) }
+                        if k % 2 == 0 {
+                            push(w[0], w[1], w[2])
+                        } else {
+                            push(w[1], w[0], w[2])
+                        }
                     }
                 }
                 gltf::mesh::Mode::TriangleFan => {
@@ -178,7 +217,9 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
         }
     }
     if triangles.is_empty() {
-        return Err(GltfTerrainError::NoTriangles { path: path.to_path_buf() });
+        return Err(GltfTerrainError::NoTriangles {
+            path: path.to_path_buf(),
+        });
     }
     Ok((vertices, triangles))
 }
@@ -190,5 +231,8 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
 /// As [`gltf_triangles`], and [`GltfTerrainError::Terrain`] if the terrain refuses the triangles.
 pub fn load_gltf_terrain(path: &Path) -> Result<TriangleTerrain, GltfTerrainError> {
     let (vertices, triangles) = gltf_triangles(path)?;
-    TriangleTerrain::new(vertices, triangles).map_err(|source| GltfTerrainError::Terrain { path: path.to_path_buf(), source })
+    TriangleTerrain::new(vertices, triangles).map_err(|source| GltfTerrainError::Terrain {
+        path: path.to_path_buf(),
+        source,
+    })
 }

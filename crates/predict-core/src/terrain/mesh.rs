@@ -17,7 +17,10 @@ pub(crate) struct Mesh {
 
 impl Mesh {
     /// Validates the input and drops degenerate triangles; returns how many were dropped.
-    pub(crate) fn new(vertices: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Result<(Self, usize), TerrainError> {
+    pub(crate) fn new(
+        vertices: Vec<Vec3>,
+        triangles: Vec<[u32; 3]>,
+    ) -> Result<(Self, usize), TerrainError> {
         if vertices.len() > u32::MAX as usize || triangles.len() > u32::MAX as usize {
             return Err(TerrainError::TooLarge);
         }
@@ -38,7 +41,13 @@ impl Mesh {
                 skipped += 1;
             }
         }
-        Ok((Self { vertices, triangles: kept }, skipped))
+        Ok((
+            Self {
+                vertices,
+                triangles: kept,
+            },
+            skipped,
+        ))
     }
 
     #[inline]
@@ -84,7 +93,24 @@ impl PreparedSweep {
     pub(crate) fn enter(&self, min: Vec3, max: Vec3, limit: f32) -> Option<f32> {
         // A hair of slack keeps the test conservative after subtracting the origin.
         let grow = self.aabb_half + Vec3::splat(1e-4);
-        slab(min - self.origin - grow, max - self.origin + grow, self.dir, self.inv_dir, limit)
+        let lo = min - self.origin - grow;
+        let hi = max - self.origin + grow;
+        if self.vertical {
+            // Moving down by t, the box's AABB meets [lo, hi] when its bottom −t is below hi.y
+            // and its top −t above lo.y (both already grown by the half height).
+            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
+                return None;
+            }
+            let t0 = (-hi.y).max(0.0);
+            let t1 = (-lo.y).min(limit);
+            return (t0 <= t1).then_some(t0);
+        }
+        slab(lo, hi, self.dir, self.inv_dir, limit)
+    }
+
+    /// The box's horizontal axes and half extents, for testing in its own frame.
+    pub(crate) fn frame(&self) -> (Vec3, Vec3, Vec3) {
+        (self.basis.x_axis, self.basis.z_axis, self.half)
     }
 
     /// The narrow phase against one triangle (world-space corners).
@@ -92,13 +118,15 @@ impl PreparedSweep {
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
         let t: Tri = corners.map(|c| c - self.origin);
         if self.vertical {
-            // Footprint reject before clipping.
-            let (lo, hi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
-            let h = self.aabb_half;
-            if lo.x > h.x || hi.x < -h.x || lo.z > h.z || hi.z < -h.z || hi.y < -h.y - limit {
+            let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
+            // Height reject before turning the triangle into the box frame.
+            if t[0].y.max(t[1].y).max(t[2].y) < -self.half.y - limit {
                 return None;
             }
-            narrow::sweep_down_tri(&t, self.basis.x_axis, self.basis.z_axis, self.half, limit)
+            let mut h =
+                narrow::sweep_down_local(&narrow::to_box_frame(&t, ax, az), self.half, limit)?;
+            h.point = narrow::from_box_frame(h.point, ax, az);
+            Some(h)
         } else {
             narrow::sweep_box_tri(&t, &self.basis, self.half, self.dir, limit)
         }
@@ -117,13 +145,24 @@ pub(crate) struct PreparedRay {
 impl PreparedRay {
     pub(crate) fn new(ray: &Ray) -> Result<Self, TerrainError> {
         let dir = ray.validated()?;
-        Ok(Self { origin: ray.origin, dir, inv_dir: dir.recip(), max_distance: ray.max_distance })
+        Ok(Self {
+            origin: ray.origin,
+            dir,
+            inv_dir: dir.recip(),
+            max_distance: ray.max_distance,
+        })
     }
 
     #[inline]
     pub(crate) fn enter(&self, min: Vec3, max: Vec3, limit: f32) -> Option<f32> {
         let grow = Vec3::splat(1e-4);
-        slab(min - self.origin - grow, max - self.origin + grow, self.dir, self.inv_dir, limit)
+        slab(
+            min - self.origin - grow,
+            max - self.origin + grow,
+            self.dir,
+            self.inv_dir,
+            limit,
+        )
     }
 
     #[inline]

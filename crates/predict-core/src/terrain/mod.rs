@@ -23,9 +23,9 @@
 //! ```
 
 mod brute;
+mod bvh;
 #[cfg(feature = "gltf")]
 mod gltf_load;
-mod bvh;
 mod mesh;
 mod narrow;
 mod query;
@@ -58,7 +58,11 @@ pub trait Terrain {
     ///
     /// # Errors
     /// [`TerrainError`] for a bad query, or `out` shorter than `query.count`.
-    fn profile(&self, query: &ProfileQuery, out: &mut [Option<SweepHit>]) -> Result<(), TerrainError>;
+    fn profile(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<SweepHit>],
+    ) -> Result<(), TerrainError>;
 }
 
 /// Why a terrain or a query was refused.
@@ -95,8 +99,12 @@ impl fmt::Display for TerrainError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Self::NonFiniteVertex { index } => write!(f, "terrain vertex {index} is not finite"),
-            Self::IndexOutOfRange { triangle } => write!(f, "terrain triangle {triangle} indexes a missing vertex"),
-            Self::TooLarge => f.write_str("terrain has more vertices or triangles than a u32 indexes"),
+            Self::IndexOutOfRange { triangle } => {
+                write!(f, "terrain triangle {triangle} indexes a missing vertex")
+            }
+            Self::TooLarge => {
+                f.write_str("terrain has more vertices or triangles than a u32 indexes")
+            }
             Self::NonFiniteQuery(field) => write!(f, "query field `{field}` is not finite"),
             Self::NegativeQuery(field) => write!(f, "query field `{field}` is negative"),
             Self::ZeroDirection => f.write_str("query direction is zero"),

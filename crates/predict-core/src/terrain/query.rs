@@ -28,7 +28,13 @@ impl BoxSweep {
     /// These sweeps take the exact clipping narrow phase.
     #[must_use]
     pub fn vertical(center: Vec3, half_extents: Vec3, yaw: f32, max_distance: f32) -> Self {
-        Self { center, half_extents, rotation: Quat::from_rotation_y(yaw), direction: Vec3::NEG_Y, max_distance }
+        Self {
+            center,
+            half_extents,
+            rotation: Quat::from_rotation_y(yaw),
+            direction: Vec3::NEG_Y,
+            max_distance,
+        }
     }
 
     /// Checks every field and returns the unit direction.
@@ -48,7 +54,9 @@ impl BoxSweep {
         if self.max_distance < 0.0 {
             return Err(TerrainError::NegativeQuery("max_distance"));
         }
-        self.direction.try_normalize().ok_or(TerrainError::ZeroDirection)
+        self.direction
+            .try_normalize()
+            .ok_or(TerrainError::ZeroDirection)
     }
 
     /// The box's world rotation as a matrix whose columns are its unit axes.
@@ -77,7 +85,11 @@ impl Ray {
     /// A ray from `origin` along `direction` for `max_distance` metres.
     #[must_use]
     pub fn new(origin: Vec3, direction: Vec3, max_distance: f32) -> Self {
-        Self { origin, direction, max_distance }
+        Self {
+            origin,
+            direction,
+            max_distance,
+        }
     }
 
     pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
@@ -89,7 +101,9 @@ impl Ray {
         if self.max_distance < 0.0 {
             return Err(TerrainError::NegativeQuery("max_distance"));
         }
-        self.direction.try_normalize().ok_or(TerrainError::ZeroDirection)
+        self.direction
+            .try_normalize()
+            .ok_or(TerrainError::ZeroDirection)
     }
 }
 
@@ -114,8 +128,17 @@ impl ProfileQuery {
     /// The downward sweep of box `i`.
     #[must_use]
     pub fn sweep(&self, i: usize) -> BoxSweep {
-        let s = if self.count > 1 { i as f32 / (self.count - 1) as f32 } else { 0.0 };
-        BoxSweep::vertical(self.start.lerp(self.end, s), self.half_extents, self.yaw, self.max_distance)
+        let s = if self.count > 1 {
+            i as f32 / (self.count - 1) as f32
+        } else {
+            0.0
+        };
+        BoxSweep::vertical(
+            self.start.lerp(self.end, s),
+            self.half_extents,
+            self.yaw,
+            self.max_distance,
+        )
     }
 
     pub(crate) fn validate(&self, capacity: usize) -> Result<(), TerrainError> {
@@ -136,14 +159,21 @@ impl ProfileQuery {
         }
         let capacity = capacity.min(MAX_PROFILE_SAMPLES);
         if self.count > capacity {
-            return Err(TerrainError::TooManySamples { count: self.count, capacity });
+            return Err(TerrainError::TooManySamples {
+                count: self.count,
+                capacity,
+            });
         }
         Ok(())
     }
 }
 
 fn finite3(v: Vec3, field: &'static str) -> Result<(), TerrainError> {
-    if v.is_finite() { Ok(()) } else { Err(TerrainError::NonFiniteQuery(field)) }
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(TerrainError::NonFiniteQuery(field))
+    }
 }
 
 /// How a sweep met the triangle it reports.
@@ -191,7 +221,13 @@ impl SweepHit {
         } else {
             HitStatus::Clear
         };
-        Self { time_of_impact: h.toi, point: origin + h.point, normal: h.normal, triangle, status }
+        Self {
+            time_of_impact: h.toi,
+            point: origin + h.point,
+            normal: h.normal,
+            triangle,
+            status,
+        }
     }
 
     /// The box centre at contact, for a sweep that started at `sweep`.
