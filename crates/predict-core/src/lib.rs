@@ -49,8 +49,12 @@ mod math;
 pub mod blend;
 pub mod clip;
 pub mod config;
+pub mod ik;
+pub mod predict;
 pub mod curve;
 pub mod phase;
+pub mod reactive;
+pub mod targets;
 pub mod terrain;
 
 pub use glam;

@@ -14,6 +14,10 @@ mod imp {
         x.sqrt()
     }
     #[inline]
+    pub(crate) fn ceil(x: f32) -> f32 {
+        x.ceil()
+    }
+    #[inline]
     pub(crate) fn sin(x: f32) -> f32 {
         x.sin()
     }
@@ -43,6 +47,10 @@ mod imp {
         libm::sqrtf(x)
     }
     #[inline]
+    pub(crate) fn ceil(x: f32) -> f32 {
+        libm::ceilf(x)
+    }
+    #[inline]
     pub(crate) fn sin(x: f32) -> f32 {
         libm::sinf(x)
     }
@@ -61,7 +69,14 @@ mod imp {
 }
 
 #[allow(unused_imports, dead_code)]
-pub(crate) use imp::{atan2, cos, exp, floor, sin, sqrt};
+pub(crate) use imp::{atan2, ceil, cos, exp, floor, sin, sqrt};
+
+/// `acos` of `x` clamped to `[-1, 1]`, via `atan2` so both float backends agree.
+#[inline]
+pub(crate) fn acos_clamped(x: f32) -> f32 {
+    let x = x.clamp(-1.0, 1.0);
+    atan2(sqrt((1.0 - x * x).max(0.0)), x)
+}
 
 /// `x` wrapped into `[0, period)`. For valid results `period` must be positive and finite.
 #[inline]

@@ -1,0 +1,106 @@
+//! Transition filtering: the upper convex hull of the swing's ground profile (SPEC §4 step 4).
+//!
+//! The raw swing path is an upward-convex arc, while the line through every transition point hugs
+//! the terrain. Keeping only the points on the upper convex hull of start, transition points and
+//! end gives a path that never dips into a gap and clears every bump between them.
+
+use glam::Vec2;
+
+/// Most points a hull holds: the start, up to 32 transition points, and the end.
+pub const MAX_HULL_POINTS: usize = 34;
+
+/// An upper-convex polyline over progress along the swing: `x` is horizontal distance from the
+/// swing start (metres), `y` the ground (sole) height in world space (metres).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpperHull {
+    points: [Vec2; MAX_HULL_POINTS],
+    len: usize,
+}
+
+impl Default for UpperHull {
+    fn default() -> Self {
+        Self { points: [Vec2::ZERO; MAX_HULL_POINTS], len: 0 }
+    }
+}
+
+/// Twice the signed area of the triangle `o, a, b`: positive when `b` is left of `o → a`.
+#[inline]
+fn cross(o: Vec2, a: Vec2, b: Vec2) -> f32 {
+    (a - o).perp_dot(b - o)
+}
+
+impl UpperHull {
+    /// The upper hull of `points`, which must be sorted by `x` (ties allowed). Andrew's monotone
+    /// chain, upper half only: O(n), no allocation. At most [`MAX_HULL_POINTS`] points are read.
+    #[must_use]
+    pub fn from_sorted(points: &[Vec2]) -> Self {
+        let mut hull = Self::default();
+        for &p in points.iter().take(MAX_HULL_POINTS) {
+            // Equal x: keep the higher point only.
+            if hull.len > 0 && hull.points[hull.len - 1].x == p.x {
+                if hull.points[hull.len - 1].y >= p.y {
+                    continue;
+                }
+                hull.len -= 1;
+            }
+            // Drop points that would make a concave (upward-dipping) turn.
+            while hull.len >= 2 && cross(hull.points[hull.len - 2], hull.points[hull.len - 1], p) >= 0.0 {
+                hull.len -= 1;
+            }
+            hull.points[hull.len] = p;
+            hull.len += 1;
+        }
+        hull
+    }
+
+    /// The hull's vertices, sorted by `x`.
+    #[must_use]
+    pub fn points(&self) -> &[Vec2] {
+        &self.points[..self.len]
+    }
+
+    /// The hull's height at progress `x`, clamped to its ends; `None` for an empty hull.
+    #[must_use]
+    pub fn height_at(&self, x: f32) -> Option<f32> {
+        let p = self.points();
+        let (first, last) = (p.first()?, p.last()?);
+        if x <= first.x {
+            return Some(first.y);
+        }
+        if x >= last.x {
+            return Some(last.y);
+        }
+        let i = p.partition_point(|q| q.x <= x);
+        let (a, b) = (p[i - 1], p[i]);
+        Some(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x))
+    }
+
+    /// The highest point of the hull.
+    #[must_use]
+    pub fn max_height(&self) -> Option<f32> {
+        self.points().iter().map(|p| p.y).reduce(f32::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hull_drops_dips_and_keeps_bumps() {
+        let pts = [Vec2::new(0.0, 0.0), Vec2::new(0.2, -0.3), Vec2::new(0.4, 0.2), Vec2::new(0.6, 0.1), Vec2::new(1.0, 0.0)];
+        let h = UpperHull::from_sorted(&pts);
+        assert_eq!(h.points(), &[Vec2::new(0.0, 0.0), Vec2::new(0.4, 0.2), Vec2::new(1.0, 0.0)]);
+        assert!((h.height_at(0.2).unwrap() - 0.1).abs() < 1e-6);
+        assert_eq!(h.height_at(-1.0), Some(0.0));
+        assert_eq!(h.max_height(), Some(0.2));
+    }
+
+    #[test]
+    fn hull_equal_x_keeps_highest() {
+        let pts = [Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.1), Vec2::new(0.5, 0.3), Vec2::new(1.0, 0.0)];
+        let h = UpperHull::from_sorted(&pts);
+        assert_eq!(h.points(), &[Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.3), Vec2::new(1.0, 0.0)]);
+        assert_eq!(UpperHull::from_sorted(&[]).height_at(0.0), None);
+    }
+}

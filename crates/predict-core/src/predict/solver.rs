@@ -1,0 +1,716 @@
+//! [`FootIk`]: the per-character solver, one call per frame.
+
+use core::fmt;
+
+use glam::{Quat, Vec3};
+
+use super::Rejection;
+use super::landing::{Landing, LandingQuery, LandingTrace, find_landing, foot_yaw};
+use super::smootherstep;
+use super::swing::SwingPlan;
+use super::transitions::{SwingProfile, profile_swing};
+use crate::blend::{BlendError, MAX_BLEND_CLIPS, PerClip, SyncGroup};
+use crate::clip::Clip;
+use crate::config::{ConfigError, PredictConfig};
+use crate::ik::ground_tilt;
+use crate::math::{cos, sin};
+use crate::phase::MAX_FEET;
+use crate::reactive::{ReactiveConfig, ReactiveFootIk};
+use crate::targets::{IkTargets, approach};
+use crate::terrain::{Terrain, TerrainError};
+
+/// The animated pose of one leg this frame, root space (+Z forward, +Y up), before any IK.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegPose {
+    /// Hip (upper leg root).
+    pub hip: Vec3,
+    /// Knee.
+    pub knee: Vec3,
+    /// Ankle.
+    pub ankle: Vec3,
+    /// Toe (ball of the foot).
+    pub toe: Vec3,
+}
+
+/// Where each clip of the blend is in its cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ClipTimes<'a> {
+    /// Each clip's own time, seconds (engines such as Bevy expose these).
+    PerClip(&'a [f32]),
+    /// Only the blended curve values are known (Unreal's anim graph): `CurrentAnimTime` and each
+    /// foot's `UptoDown`; every clip's own values are un-mixed from them (SPEC §3).
+    Blended {
+        /// The blended `CurrentAnimTime`.
+        current_anim_time: f32,
+        /// The blended `UptoDown` of each foot.
+        up_to_down: &'a [f32],
+    },
+}
+
+/// Everything the solver reads in one frame.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInput<'a> {
+    /// Seconds since the previous frame.
+    pub dt: f32,
+    /// Root (capsule bottom) position, world space.
+    pub root_position: Vec3,
+    /// Root rotation, world space.
+    pub root_rotation: Quat,
+    /// Root linear velocity, world space, metres per second.
+    pub root_velocity: Vec3,
+    /// Root yaw rate about +Y, radians per second.
+    pub yaw_rate: f32,
+    /// The clips of the locomotion blend (one sync group).
+    pub clips: &'a [&'a Clip],
+    /// Their final blend weights (state weight × direction weight).
+    pub weights: &'a [f32],
+    /// Where the clips are.
+    pub times: ClipTimes<'a>,
+    /// The animated pose of each leg, in the clips' foot order.
+    pub legs: &'a [LegPose],
+    /// Walk↔run gait weight: 0 walking, 1 running.
+    pub run_weight: f32,
+    /// Whether the character is moving (false: idle).
+    pub moving: bool,
+}
+
+/// Why a frame could not be solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolveError {
+    /// The configuration is invalid.
+    Config(ConfigError),
+    /// The blend weights or clip lengths are invalid.
+    Blend(BlendError),
+    /// A terrain query was refused.
+    Terrain(TerrainError),
+    /// A clip has a different number of feet than the legs given.
+    FootCount {
+        /// Index of the clip.
+        clip: usize,
+        /// Feet in the clip.
+        found: usize,
+        /// Legs given.
+        expected: usize,
+    },
+    /// The number of legs given differs from the solver's foot count.
+    LegCount {
+        /// Legs given.
+        found: usize,
+        /// Feet of the solver.
+        expected: usize,
+    },
+    /// Per-clip times or blended `UptoDown` values do not match the clips or feet.
+    TimesCount {
+        /// Values given.
+        found: usize,
+        /// Values expected.
+        expected: usize,
+    },
+    /// An input field is NaN or infinite (or `dt` negative); the field is named.
+    BadInput(&'static str),
+}
+
+impl fmt::Display for SolveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Config(e) => e.fmt(f),
+            Self::Blend(e) => e.fmt(f),
+            Self::Terrain(e) => e.fmt(f),
+            Self::FootCount { clip, found, expected } => {
+                write!(f, "clip {clip} has {found} feet but {expected} legs were given")
+            }
+            Self::LegCount { found, expected } => write!(f, "{found} legs given, the solver has {expected} feet"),
+            Self::TimesCount { found, expected } => write!(f, "{found} clip times given, {expected} expected"),
+            Self::BadInput(field) => write!(f, "frame input `{field}` is not finite (or dt is negative)"),
+        }
+    }
+}
+
+impl core::error::Error for SolveError {}
+
+impl From<ConfigError> for SolveError {
+    fn from(e: ConfigError) -> Self {
+        Self::Config(e)
+    }
+}
+impl From<BlendError> for SolveError {
+    fn from(e: BlendError) -> Self {
+        Self::Blend(e)
+    }
+}
+impl From<TerrainError> for SolveError {
+    fn from(e: TerrainError) -> Self {
+        Self::Terrain(e)
+    }
+}
+
+/// Every step of the last prediction of one foot, for drawing and for tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootDebug {
+    /// Whether the foot is in its swing this frame.
+    pub in_swing: bool,
+    /// Swing progress in `[0, 1]` (0 in stance).
+    pub swing_progress: f32,
+    /// Raw landing ankle of the last prediction, world space.
+    pub raw_landing: Option<Vec3>,
+    /// The landing sweeps and hits.
+    pub landing: LandingTrace,
+    /// Transition points and the filtered hull.
+    pub profile: SwingProfile,
+    /// The planned swing, when the prediction was accepted.
+    pub plan: Option<SwingPlan>,
+    /// Why the last prediction was rejected, if it was.
+    pub rejection: Option<Rejection>,
+    /// Predicted seconds from the last lift-off to landing.
+    pub predicted_duration: f32,
+    /// Lift-offs seen so far.
+    pub lifts: u32,
+}
+
+/// One frame's result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameOutput {
+    /// The final targets: reactive and predictive blended.
+    pub targets: IkTargets,
+    /// The predictive targets alone.
+    pub predictive: IkTargets,
+    /// The reactive targets alone (when reactive IK did not run this frame, the pose it follows).
+    pub reactive: IkTargets,
+    /// Weight of prediction in the final targets, per foot.
+    pub predict_alpha: [f32; MAX_FEET],
+    /// Weight of prediction in the pelvis.
+    pub pelvis_alpha: f32,
+    /// Whether the reactive baseline traced the terrain this frame.
+    pub reactive_ran: bool,
+    /// The prediction steps of every foot.
+    pub debug: [FootDebug; MAX_FEET],
+}
+
+#[derive(Clone, Copy, Debug)]
+struct FootState {
+    in_swing: bool,
+    /// Real seconds to landing at lift-off.
+    lift_remaining: f32,
+    plan: Option<SwingPlan>,
+    /// Ground (sole) height under the planted foot, world space.
+    ground: f32,
+    ground_normal: Vec3,
+    /// Whether prediction holds for this foot (false after a rejection, until a landing is found).
+    valid: bool,
+    reject_alpha: f32,
+    progress: f32,
+}
+
+impl Default for FootState {
+    fn default() -> Self {
+        Self {
+            in_swing: false,
+            lift_remaining: 0.0,
+            plan: None,
+            ground: 0.0,
+            ground_normal: Vec3::Y,
+            valid: false,
+            reject_alpha: 0.0,
+            progress: 0.0,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct PelvisPlan {
+    current: f32,
+    from: f32,
+    to: f32,
+    driver: Option<usize>,
+}
+
+/// Ground steeper than this (from horizontal) counts as a slope for the running blend.
+const SLOPE_COS: f32 = 0.990_268; // cos 8°
+
+/// Largest ground tilt the predictor gives a foot, radians.
+const MAX_TILT: f32 = 0.6;
+
+/// Clearance kept above the filtered path in the middle of a swing, metres.
+const SWING_CLEARANCE: f32 = 0.01;
+
+/// Predictive foot IK for one character, blended with the reactive baseline (SPEC §4, §5).
+///
+/// Call [`update`](Self::update) once per frame. It allocates nothing, and it queries the terrain
+/// only at lift-offs (a landing sweep and one profile) unless reactive IK is blended in.
+#[derive(Clone, Debug)]
+pub struct FootIk {
+    feet: [FootState; MAX_FEET],
+    count: usize,
+    reactive: ReactiveFootIk,
+    reactive_config: ReactiveConfig,
+    pelvis: PelvisPlan,
+    idle_alpha: f32,
+    transition_alpha: f32,
+    slope_alpha: f32,
+    transition_timer: f32,
+    was_running: Option<bool>,
+    initialized: bool,
+    queries: u64,
+    output: FrameOutput,
+}
+
+impl FootIk {
+    /// A solver for a character with `foot_count` feet (at most [`MAX_FEET`]).
+    #[must_use]
+    pub fn new(foot_count: usize) -> Self {
+        let count = foot_count.min(MAX_FEET);
+        Self {
+            feet: [FootState::default(); MAX_FEET],
+            count,
+            reactive: ReactiveFootIk::new(count),
+            reactive_config: ReactiveConfig::default(),
+            pelvis: PelvisPlan::default(),
+            idle_alpha: 1.0,
+            transition_alpha: 1.0,
+            slope_alpha: 1.0,
+            transition_timer: 0.0,
+            was_running: None,
+            initialized: false,
+            queries: 0,
+            output: FrameOutput {
+                targets: IkTargets::new(count),
+                predictive: IkTargets::new(count),
+                reactive: IkTargets::new(count),
+                predict_alpha: [0.0; MAX_FEET],
+                pelvis_alpha: 0.0,
+                reactive_ran: false,
+                debug: [FootDebug::default(); MAX_FEET],
+            },
+        }
+    }
+
+    /// Replaces the reactive baseline's constants (ALS's by default).
+    #[must_use]
+    pub fn with_reactive_config(mut self, config: ReactiveConfig) -> Self {
+        self.reactive_config = config;
+        self
+    }
+
+    /// Terrain queries made by the predictor so far (sweeps and profiles; reactive traces are
+    /// counted by [`reactive_traces`](Self::reactive_traces)).
+    #[must_use]
+    pub fn prediction_queries(&self) -> u64 {
+        self.queries
+    }
+
+    /// Terrain traces made by the reactive baseline inside this solver so far.
+    #[must_use]
+    pub fn reactive_traces(&self) -> u64 {
+        self.reactive.trace_count()
+    }
+
+    /// The last frame's output.
+    #[must_use]
+    pub fn output(&self) -> &FrameOutput {
+        &self.output
+    }
+
+    /// Solves one frame.
+    ///
+    /// # Errors
+    /// [`SolveError`] for an invalid configuration, invalid weights or lengths, mismatched foot
+    /// or time counts, or a non-finite input. The solver's state is unchanged then.
+    pub fn update<T: Terrain + ?Sized>(
+        &mut self,
+        input: &FrameInput<'_>,
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<&FrameOutput, SolveError> {
+        config.validate()?;
+        validate_input(input)?;
+        let n = self.count;
+        if input.legs.len() != n {
+            return Err(SolveError::LegCount { found: input.legs.len(), expected: n });
+        }
+        let mut lengths = [0.0f32; MAX_BLEND_CLIPS];
+        for (i, c) in input.clips.iter().enumerate().take(MAX_BLEND_CLIPS) {
+            if c.foot_count() != n {
+                return Err(SolveError::FootCount { clip: i, found: c.foot_count(), expected: n });
+            }
+            lengths[i] = c.length();
+        }
+        let group = SyncGroup::new(&lengths[..input.clips.len().min(MAX_BLEND_CLIPS)], input.weights)?;
+        let clip_count = group.len();
+        // Each clip's time, and each foot's remaining swing in every clip's own time.
+        let mut remaining = [group.unmix(0.0); MAX_FEET];
+        let times: PerClip = match input.times {
+            ClipTimes::PerClip(t) => {
+                if t.len() != clip_count {
+                    return Err(SolveError::TimesCount { found: t.len(), expected: clip_count });
+                }
+                let mut wrapped = [0.0f32; MAX_BLEND_CLIPS];
+                for (i, c) in input.clips.iter().enumerate() {
+                    wrapped[i] = c.phases.wrap_time(t[i]);
+                }
+                let times = group.per_clip(&wrapped[..clip_count]);
+                for (f, r) in remaining.iter_mut().enumerate().take(n) {
+                    let mut v = [0.0f32; MAX_BLEND_CLIPS];
+                    for (i, c) in input.clips.iter().enumerate() {
+                        v[i] = c.phases.remaining_swing(f, times[i]);
+                    }
+                    *r = group.per_clip(&v[..clip_count]);
+                }
+                times
+            }
+            ClipTimes::Blended { current_anim_time, up_to_down } => {
+                if up_to_down.len() != n {
+                    return Err(SolveError::TimesCount { found: up_to_down.len(), expected: n });
+                }
+                for (f, r) in remaining.iter_mut().enumerate().take(n) {
+                    *r = group.unmix(up_to_down[f]);
+                }
+                group.unmix(current_anim_time)
+            }
+        };
+        let leader = group.leader();
+        let root = input.root_position;
+        let rot = input.root_rotation.normalize();
+        let mut raw = [Vec3::ZERO; MAX_FEET];
+        for (f, r) in raw.iter_mut().enumerate().take(n) {
+            *r = root + rot * input.legs[f].ankle;
+        }
+
+        if !self.initialized {
+            self.initialize(input, &raw, terrain, config)?;
+        }
+
+        // Lift-offs, landings and swing progress.
+        for f in 0..n {
+            let r_leader = remaining[f][leader];
+            let mixed = group.mix(&remaining[f]);
+            let swinging = mixed > 1e-6 && r_leader > 0.0;
+            let was = self.feet[f].in_swing;
+            if swinging && !was {
+                self.lift(f, input, &group, &times, &remaining[f], &raw, terrain, config);
+            } else if !swinging && was {
+                self.land(f, input, &raw, terrain, config);
+            }
+            let foot = &mut self.feet[f];
+            foot.in_swing = swinging;
+            foot.progress = if swinging && foot.lift_remaining > 0.0 {
+                (1.0 - r_leader / foot.lift_remaining).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            self.output.debug[f].in_swing = swinging;
+            self.output.debug[f].swing_progress = foot.progress;
+        }
+
+        // Predictive targets.
+        let fh = config.foot_height_modify;
+        let mut predictive = IkTargets::new(n);
+        for (f, t) in predictive.feet_mut().iter_mut().enumerate() {
+            let foot = &self.feet[f];
+            let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
+                (Some(plan), true) => (plan.ankle_at(raw[f], root.y, foot.progress, fh), plan.tilt_at(foot.progress)),
+                _ => (raw[f] + Vec3::Y * (foot.ground - root.y), ground_tilt(foot.ground_normal, MAX_TILT)),
+            };
+            t.ankle_world = ankle;
+            t.offset_world = ankle - raw[f];
+            t.tilt = tilt;
+            t.alpha = 1.0;
+        }
+        if let Some(d) = self.pelvis.driver {
+            let u = self.feet[d].progress;
+            self.pelvis.current = self.pelvis.from + (self.pelvis.to - self.pelvis.from) * smootherstep(u);
+            if !self.feet[d].in_swing {
+                self.pelvis.current = self.pelvis.to;
+                self.pelvis.driver = None;
+            }
+        }
+        predictive.pelvis_offset = Vec3::Y * self.pelvis.current;
+
+        // Blend weights (SPEC §5), all frame-rate independent.
+        let dt = input.dt;
+        self.idle_alpha = settle(approach(self.idle_alpha, f32::from(input.moving), config.idle_move_interp_speed, dt), f32::from(input.moving));
+        let running = input.run_weight >= 0.5;
+        if self.was_running.is_some_and(|w| w != running) {
+            self.transition_timer = config.max_trans_time;
+        }
+        self.was_running = Some(running);
+        self.transition_timer = (self.transition_timer - dt).max(0.0);
+        let trans_target = if self.transition_timer > 0.0 { 0.0 } else { 1.0 };
+        self.transition_alpha = settle(approach(self.transition_alpha, trans_target, config.transition_interp_speed, dt), trans_target);
+        let on_slope = self.feet[..n].iter().any(|f| !f.in_swing && f.ground_normal.y < SLOPE_COS);
+        let slope_target = if running && on_slope { 0.0 } else { 1.0 };
+        self.slope_alpha = settle(approach(self.slope_alpha, slope_target, config.feet_interp_speed, dt), slope_target);
+        let global = if config.is_apply_predict_ik { self.idle_alpha * self.transition_alpha * self.slope_alpha } else { 0.0 };
+        let mut alphas = [0.0f32; MAX_FEET];
+        let mut pelvis_alpha = global;
+        for f in 0..n {
+            let target = if self.feet[f].valid { 1.0 } else { 0.0 };
+            let foot = &mut self.feet[f];
+            foot.reject_alpha = settle(approach(foot.reject_alpha, target, config.feet_interp_speed, dt), target);
+            alphas[f] = global * foot.reject_alpha;
+            pelvis_alpha = pelvis_alpha.min(global * foot.reject_alpha);
+        }
+
+        // Reactive IK only runs while it has weight; otherwise it follows the predictive pose so a
+        // later hand-over starts where the feet are.
+        let need_reactive = alphas[..n].iter().any(|&a| a < 1.0) || pelvis_alpha < 1.0;
+        let reactive = if need_reactive {
+            self.reactive.update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?
+        } else {
+            self.reactive.follow(&predictive);
+            self.reactive.targets_for(&raw[..n])
+        };
+        let mut targets = IkTargets::new(n);
+        for (f, t) in targets.feet_mut().iter_mut().enumerate() {
+            let (p, r) = (predictive.feet()[f], reactive.feet()[f]);
+            let a = alphas[f];
+            t.offset_world = r.offset_world.lerp(p.offset_world, a);
+            t.ankle_world = raw[f] + t.offset_world;
+            t.tilt = r.tilt.slerp(p.tilt, a);
+            t.alpha = 1.0;
+        }
+        targets.pelvis_offset = reactive.pelvis_offset.lerp(predictive.pelvis_offset, pelvis_alpha);
+
+        let out = &mut self.output;
+        out.targets = targets;
+        out.predictive = predictive;
+        out.reactive = reactive;
+        out.predict_alpha = alphas;
+        out.pelvis_alpha = pelvis_alpha;
+        out.reactive_ran = need_reactive;
+        Ok(&self.output)
+    }
+
+    /// First frame: every planted foot finds its ground; feet already in a swing stay on the
+    /// ground under them until their next lift-off.
+    fn initialize<T: Terrain + ?Sized>(
+        &mut self,
+        input: &FrameInput<'_>,
+        raw: &[Vec3; MAX_FEET],
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<(), SolveError> {
+        let root = input.root_position;
+        for f in 0..self.count {
+            let toe = root + input.root_rotation * input.legs[f].toe;
+            // The animated foot may be mid-swing: look for ground under it at root height.
+            let ankle = Vec3::new(raw[f].x, root.y + config.foot_height_modify, raw[f].z);
+            let found = self.stance_ground(ankle, toe, terrain, config, f);
+            let foot = &mut self.feet[f];
+            foot.in_swing = false;
+            match found {
+                Some(l) => {
+                    foot.ground = l.sole_height;
+                    foot.ground_normal = l.normal;
+                    foot.valid = true;
+                    foot.reject_alpha = 1.0;
+                }
+                None => {
+                    foot.ground = root.y;
+                    foot.valid = false;
+                    foot.reject_alpha = 0.0;
+                }
+            }
+        }
+        self.idle_alpha = f32::from(input.moving);
+        self.was_running = Some(input.run_weight >= 0.5);
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn stance_ground<T: Terrain + ?Sized>(
+        &mut self,
+        ankle: Vec3,
+        toe: Vec3,
+        terrain: &T,
+        config: &PredictConfig,
+        foot: usize,
+    ) -> Option<Landing> {
+        let yaw = foot_yaw(ankle, toe, 0.0);
+        self.queries += 1;
+        let mut trace = LandingTrace::default();
+        let found = find_landing(terrain, &LandingQuery { ankle_world: ankle, toe_world: toe, yaw }, config, &mut trace).ok();
+        self.output.debug[foot].landing = trace;
+        found
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn lift<T: Terrain + ?Sized>(
+        &mut self,
+        f: usize,
+        input: &FrameInput<'_>,
+        group: &SyncGroup,
+        times: &PerClip,
+        remaining: &PerClip,
+        raw: &[Vec3; MAX_FEET],
+        terrain: &T,
+        config: &PredictConfig,
+    ) {
+        let r = remaining[group.leader()];
+        // Step 1: the raw landing, from each clip's own curves at its own landing time.
+        let mut ankles = [Vec3::ZERO; MAX_BLEND_CLIPS];
+        let mut toes = [Vec3::ZERO; MAX_BLEND_CLIPS];
+        for (i, c) in input.clips.iter().enumerate() {
+            if group.weights()[i] > 0.0 {
+                let t = times[i] + remaining[i];
+                ankles[i] = c.ankle_root_space(f, t);
+                toes[i] = c.toe_root_space(f, t);
+            }
+        }
+        let ankle_rs = group.reblend(&ankles[..group.len()]);
+        let toe_rs = group.reblend(&toes[..group.len()]);
+        let (root_at, rot_at) = predict_root(input, r);
+        let ankle_w = root_at + rot_at * ankle_rs;
+        let toe_w = root_at + rot_at * toe_rs;
+        let yaw = foot_yaw(ankle_w, toe_w, 0.0);
+
+        let foot_ground = self.feet[f].ground;
+        let start_normal = self.feet[f].ground_normal;
+        let debug = &mut self.output.debug[f];
+        debug.lifts += 1;
+        debug.raw_landing = Some(ankle_w);
+        debug.predicted_duration = r;
+        debug.landing = LandingTrace::default();
+        debug.plan = None;
+        debug.rejection = None;
+        self.queries += 1;
+        let result = find_landing(terrain, &LandingQuery { ankle_world: ankle_w, toe_world: toe_w, yaw }, config, &mut debug.landing)
+            .and_then(|landing| {
+                // The path starts at the planted foot: the animated ankle on its ground.
+                let start = raw[f] + Vec3::Y * (foot_ground - input.root_position.y);
+                self.queries += 1;
+                profile_swing(terrain, start, foot_ground, landing.ankle_target, landing.sole_height, yaw, config, &mut debug.profile)?;
+                let d = landing.ankle_target - start;
+                let flat = glam::Vec2::new(d.x, d.z);
+                Ok(SwingPlan {
+                    start,
+                    direction: flat.normalize_or_zero(),
+                    distance: flat.length(),
+                    start_sole: foot_ground,
+                    end_sole: landing.sole_height,
+                    landing: landing.ankle_target,
+                    duration: r,
+                    hull: debug.profile.hull,
+                    start_tilt: ground_tilt(start_normal, MAX_TILT),
+                    end_tilt: ground_tilt(landing.normal, MAX_TILT),
+                    clearance: SWING_CLEARANCE,
+                })
+            });
+        let foot = &mut self.feet[f];
+        foot.lift_remaining = r;
+        match result {
+            Ok(plan) => {
+                debug.plan = Some(plan);
+                foot.plan = Some(plan);
+                foot.valid = true;
+                // The pelvis: eased over this swing to the lower of the landing and the planted
+                // feet, relative to the root's predicted height at landing, scaled by gait.
+                let root_land = root_at.y;
+                let mut lowest = plan.end_sole;
+                for (g, other) in self.feet[..self.count].iter().enumerate() {
+                    if g != f && !other.in_swing {
+                        lowest = lowest.min(other.ground);
+                    }
+                }
+                let offset = lowest - root_land;
+                let gait_scale = config.max_pelvis_scale + (config.min_pelvis_scale - config.max_pelvis_scale) * input.run_weight.clamp(0.0, 1.0);
+                let k = (offset.abs() / config.vertical_trace_height).clamp(0.0, 1.0);
+                let scale = 1.0 + (gait_scale - 1.0) * k;
+                self.pelvis.from = self.pelvis.current;
+                self.pelvis.to = offset * scale;
+                self.pelvis.driver = Some(f);
+            }
+            Err(why) => {
+                debug.rejection = Some(why);
+                foot.plan = None;
+                foot.valid = false;
+            }
+        }
+    }
+
+    fn land<T: Terrain + ?Sized>(
+        &mut self,
+        f: usize,
+        input: &FrameInput<'_>,
+        raw: &[Vec3; MAX_FEET],
+        terrain: &T,
+        config: &PredictConfig,
+    ) {
+        match self.feet[f].plan.take() {
+            Some(plan) => {
+                let foot = &mut self.feet[f];
+                foot.ground = plan.end_sole;
+                foot.ground_normal = plan.end_tilt * Vec3::Y;
+            }
+            None => {
+                // After a rejection the foot lands where reactive IK put it: find that ground so
+                // prediction can take over again.
+                let toe = input.root_position + input.root_rotation * input.legs[f].toe;
+                let ankle = Vec3::new(raw[f].x, input.root_position.y + config.foot_height_modify, raw[f].z);
+                if let Some(l) = self.stance_ground(ankle, toe, terrain, config, f) {
+                    let foot = &mut self.feet[f];
+                    foot.ground = l.sole_height;
+                    foot.ground_normal = l.normal;
+                    foot.valid = true;
+                }
+            }
+        }
+    }
+}
+
+/// Snaps an eased weight onto its target once it is within 1e-4.
+#[inline]
+fn settle(a: f32, target: f32) -> f32 {
+    if (a - target).abs() < 1e-4 { target } else { a }
+}
+
+/// The root's world position and rotation `r` seconds ahead, turning at the yaw rate while the
+/// velocity turns with it.
+fn predict_root(input: &FrameInput<'_>, r: f32) -> (Vec3, Quat) {
+    let w = input.yaw_rate;
+    let v = input.root_velocity;
+    let angle = w * r;
+    let rot = Quat::from_rotation_y(angle) * input.root_rotation;
+    let flat = Vec3::new(v.x, 0.0, v.z);
+    let displacement = if w.abs() < 1e-5 {
+        flat * r
+    } else {
+        // ∫₀ʳ R_y(w·t)·v dt for the horizontal velocity.
+        flat * (sin(angle) / w) + Vec3::Y.cross(flat) * ((1.0 - cos(angle)) / w)
+    };
+    (input.root_position + displacement + Vec3::Y * (v.y * r), rot)
+}
+
+fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
+    if !(input.dt.is_finite() && input.dt >= 0.0) {
+        return Err(SolveError::BadInput("dt"));
+    }
+    if !input.root_position.is_finite() {
+        return Err(SolveError::BadInput("root_position"));
+    }
+    if !input.root_rotation.is_finite() || input.root_rotation.length_squared() < 1e-12 {
+        return Err(SolveError::BadInput("root_rotation"));
+    }
+    if !input.root_velocity.is_finite() {
+        return Err(SolveError::BadInput("root_velocity"));
+    }
+    if !input.yaw_rate.is_finite() {
+        return Err(SolveError::BadInput("yaw_rate"));
+    }
+    if !input.run_weight.is_finite() {
+        return Err(SolveError::BadInput("run_weight"));
+    }
+    for leg in input.legs {
+        if !(leg.hip.is_finite() && leg.knee.is_finite() && leg.ankle.is_finite() && leg.toe.is_finite()) {
+            return Err(SolveError::BadInput("legs"));
+        }
+    }
+    match input.times {
+        ClipTimes::PerClip(t) if t.iter().any(|v| !v.is_finite()) => Err(SolveError::BadInput("times")),
+        ClipTimes::Blended { current_anim_time, up_to_down }
+            if !current_anim_time.is_finite() || up_to_down.iter().any(|v| !v.is_finite()) =>
+        {
+            Err(SolveError::BadInput("times"))
+        }
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,61 @@
+//! The planned swing: the animated foot kept on or above the filtered path (SPEC §4 step 5).
+
+use glam::{Quat, Vec2, Vec3};
+
+use super::hull::UpperHull;
+use super::smootherstep;
+
+/// A swing planned at lift-off.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingPlan {
+    /// Ankle at lift-off, world space (the path's origin).
+    pub start: Vec3,
+    /// Horizontal unit direction from start to landing.
+    pub direction: Vec2,
+    /// Horizontal length of the path, metres.
+    pub distance: f32,
+    /// Ground (sole) height under the foot at lift-off, world space.
+    pub start_sole: f32,
+    /// Ground (sole) height at the landing, world space.
+    pub end_sole: f32,
+    /// The predicted ankle target at landing, world space.
+    pub landing: Vec3,
+    /// Swing duration, seconds of real time.
+    pub duration: f32,
+    /// The filtered ground profile.
+    pub hull: UpperHull,
+    /// Ground tilt at lift-off.
+    pub start_tilt: Quat,
+    /// Ground tilt at landing.
+    pub end_tilt: Quat,
+    /// Clearance kept above the hull, metres.
+    pub clearance: f32,
+}
+
+impl SwingPlan {
+    /// The ankle target at swing progress `u ∈ [0, 1]` for the animated ankle `raw_ankle` (world)
+    /// of a root at height `root_height`: the raw ankle shifted from the start ground to the
+    /// landing ground (eased), then lifted so the sole (`foot_height` below the ankle) stays on or
+    /// above the hull, plus the clearance.
+    #[must_use]
+    pub fn ankle_at(&self, raw_ankle: Vec3, root_height: f32, u: f32, foot_height: f32) -> Vec3 {
+        let ground = self.start_sole + (self.end_sole - self.start_sole) * smootherstep(u);
+        let mut target = raw_ankle + Vec3::Y * (ground - root_height);
+        let along = Vec2::new(target.x - self.start.x, target.z - self.start.z).dot(self.direction);
+        if let Some(h) = self.hull.height_at(along.clamp(0.0, self.distance)) {
+            // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
+            let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));
+            let floor = h + self.clearance * fade + foot_height;
+            if target.y < floor {
+                target.y = floor;
+            }
+        }
+        target
+    }
+
+    /// The foot's ground tilt at swing progress `u`.
+    #[must_use]
+    pub fn tilt_at(&self, u: f32) -> Quat {
+        self.start_tilt.slerp(self.end_tilt, smootherstep(u))
+    }
+}

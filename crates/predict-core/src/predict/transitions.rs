@@ -1,0 +1,119 @@
+//! Transition points along the swing: one batched profile query (SPEC §4 step 3).
+
+use glam::{Vec2, Vec3};
+
+use super::Rejection;
+use super::hull::{MAX_HULL_POINTS, UpperHull};
+use super::landing::foot_box_half_extents;
+use crate::config::PredictConfig;
+use crate::terrain::{HitStatus, MAX_PROFILE_SAMPLES, ProfileQuery, SweepHit, Terrain};
+
+/// Most transition points of one swing (the profile query's limit).
+pub const MAX_TRANSITIONS: usize = MAX_PROFILE_SAMPLES;
+
+/// Ground found at one point along the swing path.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TransitionPoint {
+    /// Horizontal distance from the swing start, metres.
+    pub progress: f32,
+    /// Ground (sole) height there, world space; meaningless when `hit` is false.
+    pub height: f32,
+    /// Whether the sweep found ground (a gap gives no point).
+    pub hit: bool,
+}
+
+/// The swing's ground profile: transition points and their filtered hull.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SwingProfile {
+    /// The profile query that was run (`None` for a swing shorter than one section).
+    pub query: Option<ProfileQuery>,
+    /// Transition points, in path order.
+    pub points: [TransitionPoint; MAX_TRANSITIONS],
+    /// How many of `points` are used.
+    pub count: usize,
+    /// Upper convex hull of start, transition points with ground, and end.
+    pub hull: UpperHull,
+}
+
+impl SwingProfile {
+    /// The transition points in use.
+    #[must_use]
+    pub fn points(&self) -> &[TransitionPoint] {
+        &self.points[..self.count]
+    }
+}
+
+/// Sweeps foot boxes down at every `transition_sub_section_length` between the swing's start
+/// (ground height `start_sole` under `start`) and its landing, rejects the swing if the ground
+/// rises more than `transition_height_threshold` above the higher endpoint, and filters the rest
+/// into the upper hull.
+pub fn profile_swing<T: Terrain + ?Sized>(
+    terrain: &T,
+    start: Vec3,
+    start_sole: f32,
+    end: Vec3,
+    end_sole: f32,
+    yaw: f32,
+    config: &PredictConfig,
+    out: &mut SwingProfile,
+) -> Result<(), Rejection> {
+    *out = SwingProfile::default();
+    let flat = Vec2::new(end.x - start.x, end.z - start.z);
+    let distance = flat.length();
+    let top_end = start_sole.max(end_sole);
+    let mut pts = [Vec2::ZERO; MAX_HULL_POINTS];
+    let mut n = 0;
+    pts[n] = Vec2::new(0.0, start_sole);
+    n += 1;
+    let sections = if config.transition_sub_section_length > 0.0 {
+        crate::math::ceil(distance / config.transition_sub_section_length) as usize
+    } else {
+        0
+    };
+    let count = sections.saturating_sub(1).min(MAX_TRANSITIONS);
+    if count > 0 {
+        let half = foot_box_half_extents(config);
+        let margin = 0.02;
+        let bottom = top_end + config.transition_height_threshold + margin;
+        let reach = bottom - (start_sole.min(end_sole) - config.vertical_trace_height);
+        let at = |k: usize| start.lerp(end, k as f32 / (count + 1) as f32);
+        let (a, b) = (at(1), at(count));
+        let query = ProfileQuery {
+            start: Vec3::new(a.x, bottom + half.y, a.z),
+            end: Vec3::new(b.x, bottom + half.y, b.z),
+            count,
+            half_extents: half,
+            yaw,
+            max_distance: reach.max(0.0),
+        };
+        out.query = Some(query);
+        let mut hits: [Option<SweepHit>; MAX_TRANSITIONS] = [None; MAX_TRANSITIONS];
+        terrain.profile(&query, &mut hits).map_err(|_| Rejection::Query)?;
+        for (k, hit) in hits.iter().enumerate().take(count) {
+            let progress = distance * (k + 1) as f32 / (count + 1) as f32;
+            let point = match hit {
+                Some(h) if h.status == HitStatus::StartInside => {
+                    // Ground above the sweep's start: higher than anything the foot can clear.
+                    return Err(Rejection::TransitionTooHigh { progress, height: bottom - top_end });
+                }
+                Some(h) if h.status == HitStatus::Clear => {
+                    TransitionPoint { progress, height: bottom - h.time_of_impact, hit: true }
+                }
+                _ => TransitionPoint { progress, height: 0.0, hit: false },
+            };
+            out.points[k] = point;
+            out.count = k + 1;
+            if point.hit {
+                if point.height - top_end > config.transition_height_threshold {
+                    return Err(Rejection::TransitionTooHigh { progress, height: point.height - top_end });
+                }
+                pts[n] = Vec2::new(progress, point.height);
+                n += 1;
+            }
+        }
+    }
+    pts[n] = Vec2::new(distance, end_sole);
+    n += 1;
+    out.hull = UpperHull::from_sorted(&pts[..n]);
+    Ok(())
+}

@@ -1,0 +1,62 @@
+//! What foot IK hands to the leg solver each frame: the same type from the reactive baseline,
+//! the predictor and their blend, so they compare on identical terms.
+
+use glam::{Quat, Vec3};
+
+use crate::phase::MAX_FEET;
+
+/// The IK goal of one foot this frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootTarget {
+    /// Where the ankle should be, world space.
+    pub ankle_world: Vec3,
+    /// `ankle_world` minus the animated ankle, world space.
+    pub offset_world: Vec3,
+    /// Tilt that aligns the sole with the ground (apply as `tilt * animated_foot_rotation`).
+    pub tilt: Quat,
+    /// How much of the IK to apply, in `[0, 1]`.
+    pub alpha: f32,
+}
+
+impl Default for FootTarget {
+    fn default() -> Self {
+        Self { ankle_world: Vec3::ZERO, offset_world: Vec3::ZERO, tilt: Quat::IDENTITY, alpha: 1.0 }
+    }
+}
+
+/// Every foot's goal and the pelvis offset, fixed size (no allocation per frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkTargets {
+    feet: [FootTarget; MAX_FEET],
+    count: usize,
+    /// Offset to add to the animated pelvis, world space (vertical in practice).
+    pub pelvis_offset: Vec3,
+}
+
+impl IkTargets {
+    /// Targets for `count` feet (at most [`MAX_FEET`]), all at their defaults.
+    #[must_use]
+    pub fn new(count: usize) -> Self {
+        Self { feet: [FootTarget::default(); MAX_FEET], count: count.min(MAX_FEET), pelvis_offset: Vec3::ZERO }
+    }
+
+    /// The feet's targets.
+    #[must_use]
+    pub fn feet(&self) -> &[FootTarget] {
+        &self.feet[..self.count]
+    }
+
+    /// The feet's targets, mutable.
+    pub fn feet_mut(&mut self) -> &mut [FootTarget] {
+        &mut self.feet[..self.count]
+    }
+}
+
+/// Frame-rate independent exponential approach: moves `current` toward `target` so that the
+/// remaining gap shrinks by `exp(−speed·dt)`.
+#[inline]
+#[must_use]
+pub fn approach(current: f32, target: f32, speed: f32, dt: f32) -> f32 {
+    let k = 1.0 - crate::math::exp(-speed.max(0.0) * dt.max(0.0));
+    current + (target - current) * k
+}
