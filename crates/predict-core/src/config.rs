@@ -25,7 +25,7 @@ pub struct PredictConfig {
     /// foot's forward), `z` half the width. Default `(0.05, 0.13, 0.06)`.
     pub foot_box_trace_half_size: Vec3,
     /// Reach of the landing sweep above and below the raw landing point, metres; a larger height
-    /// difference between the raw and the actual landing rejects the prediction. Default 0.5.
+    /// difference between the raw and the actual landing rejects the prediction. Default 0.7.
     pub vertical_trace_height: f32,
     /// Highest transition point above the swing's endpoints that the foot can step over, metres.
     /// Default 0.45.
@@ -59,7 +59,7 @@ impl Default for PredictConfig {
     fn default() -> Self {
         Self {
             foot_box_trace_half_size: Vec3::new(0.05, 0.13, 0.06),
-            vertical_trace_height: 0.5,
+            vertical_trace_height: 0.7,
             transition_height_threshold: 0.45,
             transition_sub_section_length: 0.1,
             foot_height_modify: 0.1,

@@ -3,8 +3,58 @@
 use glam::Vec3;
 
 use super::Rejection;
+use super::hull::UpperHull;
 use crate::config::PredictConfig;
-use crate::terrain::{BoxSweep, HitStatus, SweepHit, Terrain};
+use crate::terrain::{BoxSweep, HitStatus, Ray, SweepHit, Terrain};
+
+/// Points sampled along the sole to rest the foot on the ground.
+const REST_SAMPLES: usize = 5;
+
+/// How the foot rests once the box has found the highest ground under its footprint (`sole`):
+/// like a rigid sole on a rocker. The ground along the foot's centre line is sampled from heel to
+/// toe; the sole lies on the edge of those samples' upper hull that passes under the ankle (a
+/// supporting line: every sample is on or below it). That edge gives the ground height under the
+/// ankle and the foot's pitch; the roll comes from the box contact's normal. Returns the ground
+/// height under the ankle and the ground normal.
+fn rest_foot<T: Terrain + ?Sized>(
+    terrain: &T,
+    query: &LandingQuery,
+    sole: f32,
+    contact_normal: Vec3,
+    half: Vec3,
+    config: &PredictConfig,
+) -> (f32, Vec3) {
+    let a = query.ankle_world;
+    let fwd = glam::Vec2::new(crate::math::sin(query.yaw), crate::math::cos(query.yaw));
+    let fwd = Vec3::new(fwd.x, 0.0, fwd.y);
+    let side = Vec3::Y.cross(fwd);
+    let reach = glam::Vec2::new(query.toe_world.x - a.x, query.toe_world.z - a.z).length() * 0.5;
+    let (back, front) = (reach - half.z, reach + half.z);
+    let mut pts = [glam::Vec2::ZERO; REST_SAMPLES];
+    let mut n = 0;
+    for k in 0..REST_SAMPLES {
+        let s = back + (front - back) * k as f32 / (REST_SAMPLES - 1) as f32;
+        let origin = Vec3::new(a.x, sole + 0.01, a.z) + fwd * s;
+        let ray = Ray::new(origin, Vec3::NEG_Y, config.vertical_trace_height * 2.0);
+        if let Ok(Some(hit)) = terrain.cast_ray(&ray) {
+            if !hit.back_face {
+                pts[n] = glam::Vec2::new(s, hit.point.y);
+                n += 1;
+            }
+        }
+    }
+    let hull = UpperHull::from_sorted(&pts[..n]);
+    let Some(ground) = hull.height_at(0.0) else {
+        return (sole, if contact_normal.y > 0.5 { contact_normal } else { Vec3::Y });
+    };
+    let p = hull.points();
+    let i = p.partition_point(|q| q.x <= 0.0).clamp(1, p.len().max(2) - 1);
+    let pitch = if p.len() >= 2 { (p[i].y - p[i - 1].y) / (p[i].x - p[i - 1].x) } else { 0.0 };
+    let roll = if contact_normal.y > 0.5 { -contact_normal.dot(side) / contact_normal.y } else { 0.0 };
+    let normal = (Vec3::Y - fwd * pitch - side * roll).normalize_or(Vec3::Y);
+    // Never below the box's resting height by more than the foot's own slope explains.
+    (ground.min(sole), normal)
+}
 
 /// The foot box of the configuration in [`BoxSweep`] terms: half extents along the box's own
 /// x (width), y (height) and z (length, the foot's forward).
@@ -49,11 +99,12 @@ pub struct LandingTrace {
 /// A found landing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Landing {
-    /// Ground (sole) height at the landing, world space.
+    /// Ground height under the raw landing ankle, world space: on the plane of the face the foot
+    /// box rests on (the box's resting height on a step edge or a non-walkable face).
     pub sole_height: f32,
-    /// The predicted ankle target: the raw ankle moved onto the ground, `foot_height_modify` above it.
+    /// The predicted ankle target: `foot_height_modify` above that ground point along the normal.
     pub ankle_target: Vec3,
-    /// Ground normal under the foot.
+    /// Normal of the ground the foot rests on (+Y for a non-walkable contact).
     pub normal: Vec3,
 }
 
@@ -91,12 +142,15 @@ pub fn find_landing<T: Terrain + ?Sized>(
             }
         }
     };
-    if sole - raw_sole > vth {
-        return Err(Rejection::LandingTooHigh { height: sole - raw_sole });
+    let (ground, normal) = rest_foot(terrain, query, sole, normal, half, config);
+    if ground - raw_sole > vth {
+        return Err(Rejection::LandingTooHigh { height: ground - raw_sole });
     }
-    if raw_sole - sole > vth {
+    if raw_sole - ground > vth {
         return Err(Rejection::NoLandingHit);
     }
-    let ankle_target = Vec3::new(query.ankle_world.x, sole + config.foot_height_modify, query.ankle_world.z);
-    Ok(Landing { sole_height: sole, ankle_target, normal })
+    // The ankle sits `foot_height_modify` above the sole along the ground normal (as ALS does).
+    let a = query.ankle_world;
+    let ankle_target = Vec3::new(a.x, ground, a.z) + normal * config.foot_height_modify;
+    Ok(Landing { sole_height: ground, ankle_target, normal })
 }

@@ -367,7 +367,6 @@ impl FootIk {
                 group.unmix(current_anim_time)
             }
         };
-        let leader = group.leader();
         let root = input.root_position;
         let rot = input.root_rotation.normalize();
         let mut raw = [Vec3::ZERO; MAX_FEET];
@@ -381,7 +380,9 @@ impl FootIk {
 
         // Lift-offs, landings and swing progress.
         for f in 0..n {
-            let r_leader = remaining[f][leader];
+            // Real seconds to landing: followers play at the leader's progress, so a clip's own
+            // remaining time r_i lasts r_i·T_L/T_i; averaged over the clips in a swing.
+            let r_leader = real_remaining(&group, &remaining[f]);
             let mixed = group.mix(&remaining[f]);
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
@@ -407,8 +408,15 @@ impl FootIk {
         for (f, t) in predictive.feet_mut().iter_mut().enumerate() {
             let foot = &self.feet[f];
             let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
-                (Some(plan), true) => (plan.ankle_at(raw[f], root.y, foot.progress, fh), plan.tilt_at(foot.progress)),
-                _ => (raw[f] + Vec3::Y * (foot.ground - root.y), ground_tilt(foot.ground_normal, MAX_TILT)),
+                (Some(plan), true) => {
+                    let toe = root + rot * input.legs[f].toe;
+                    (plan.ankle_at(raw[f], toe, root.y, foot.progress, fh), plan.tilt_at(foot.progress))
+                }
+                _ => {
+                    let tilt = ground_tilt(foot.ground_normal, MAX_TILT);
+                    let normal = tilt * Vec3::Y;
+                    (raw[f] + Vec3::Y * (foot.ground - root.y) + (normal - Vec3::Y) * fh, tilt)
+                }
             };
             t.ankle_world = ankle;
             t.offset_world = ankle - raw[f];
@@ -545,7 +553,7 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) {
-        let r = remaining[group.leader()];
+        let r = real_remaining(group, remaining);
         // Step 1: the raw landing, from each clip's own curves at its own landing time.
         let mut ankles = [Vec3::ZERO; MAX_BLEND_CLIPS];
         let mut toes = [Vec3::ZERO; MAX_BLEND_CLIPS];
@@ -575,11 +583,14 @@ impl FootIk {
         self.queries += 1;
         let result = find_landing(terrain, &LandingQuery { ankle_world: ankle_w, toe_world: toe_w, yaw }, config, &mut debug.landing)
             .and_then(|landing| {
-                // The path starts at the planted foot: the animated ankle on its ground.
-                let start = raw[f] + Vec3::Y * (foot_ground - input.root_position.y);
+                // The path runs between foot-box centres (midway from ankle to toe): from the
+                // planted foot to the predicted landing.
+                let toe_now = input.root_position + input.root_rotation * input.legs[f].toe;
+                let start = (raw[f] + toe_now) * 0.5;
+                let end = landing.ankle_target + (toe_w - ankle_w) * 0.5;
                 self.queries += 1;
-                profile_swing(terrain, start, foot_ground, landing.ankle_target, landing.sole_height, yaw, config, &mut debug.profile)?;
-                let d = landing.ankle_target - start;
+                profile_swing(terrain, start, foot_ground, end, landing.sole_height, yaw, config, &mut debug.profile)?;
+                let d = end - start;
                 let flat = glam::Vec2::new(d.x, d.z);
                 Ok(SwingPlan {
                     start,
@@ -607,8 +618,13 @@ impl FootIk {
                 let root_land = root_at.y;
                 let mut lowest = plan.end_sole;
                 for (g, other) in self.feet[..self.count].iter().enumerate() {
-                    if g != f && !other.in_swing {
-                        lowest = lowest.min(other.ground);
+                    if g != f {
+                        // A foot still swinging lands on its planned ground.
+                        let ground = match (&other.plan, other.in_swing) {
+                            (Some(p), true) => p.end_sole,
+                            _ => other.ground,
+                        };
+                        lowest = lowest.min(ground);
                     }
                 }
                 let offset = lowest - root_land;
@@ -655,6 +671,19 @@ impl FootIk {
             }
         }
     }
+}
+
+/// Real seconds until landing from each clip's own remaining swing time (see `update`).
+fn real_remaining(group: &SyncGroup, remaining: &PerClip) -> f32 {
+    let leader_length = group.lengths()[group.leader()];
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for (i, (&w, &len)) in group.weights().iter().zip(group.lengths()).enumerate() {
+        if w > 0.0 && remaining[i] > 0.0 {
+            sum += w * remaining[i] * leader_length / len;
+            weight += w;
+        }
+    }
+    if weight > 0.0 { sum / weight } else { 0.0 }
 }
 
 /// Snaps an eased weight onto its target once it is within 1e-4.

@@ -8,9 +8,9 @@ use super::smootherstep;
 /// A swing planned at lift-off.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SwingPlan {
-    /// Ankle at lift-off, world space (the path's origin).
+    /// Foot-box centre (midway from ankle to toe) at lift-off, world space: the path's origin.
     pub start: Vec3,
-    /// Horizontal unit direction from start to landing.
+    /// Horizontal unit direction from start to the foot-box centre at landing.
     pub direction: Vec2,
     /// Horizontal length of the path, metres.
     pub distance: f32,
@@ -33,15 +33,19 @@ pub struct SwingPlan {
 }
 
 impl SwingPlan {
-    /// The ankle target at swing progress `u ∈ [0, 1]` for the animated ankle `raw_ankle` (world)
-    /// of a root at height `root_height`: the raw ankle shifted from the start ground to the
-    /// landing ground (eased), then lifted so the sole (`foot_height` below the ankle) stays on or
-    /// above the hull, plus the clearance.
+    /// The ankle target at swing progress `u ∈ [0, 1]` for the animated ankle and toe
+    /// (`raw_ankle`, `raw_toe`, world) of a root at height `root_height`: the raw ankle shifted
+    /// from the start ground to the landing ground (eased), then lifted so the sole
+    /// (`foot_height` below the ankle) stays on or above the hull where the foot box is, plus the
+    /// clearance.
     #[must_use]
-    pub fn ankle_at(&self, raw_ankle: Vec3, root_height: f32, u: f32, foot_height: f32) -> Vec3 {
+    pub fn ankle_at(&self, raw_ankle: Vec3, raw_toe: Vec3, root_height: f32, u: f32, foot_height: f32) -> Vec3 {
         let ground = self.start_sole + (self.end_sole - self.start_sole) * smootherstep(u);
-        let mut target = raw_ankle + Vec3::Y * (ground - root_height);
-        let along = Vec2::new(target.x - self.start.x, target.z - self.start.z).dot(self.direction);
+        // The ankle stands `foot_height` above the sole along the ground normal.
+        let normal = self.tilt_at(u) * Vec3::Y;
+        let mut target = raw_ankle + Vec3::Y * (ground - root_height) + (normal - Vec3::Y) * foot_height;
+        let centre = (raw_ankle + raw_toe) * 0.5;
+        let along = Vec2::new(centre.x - self.start.x, centre.z - self.start.z).dot(self.direction);
         if let Some(h) = self.hull.height_at(along.clamp(0.0, self.distance)) {
             // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
             let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));

@@ -1,0 +1,29 @@
+//! # predict-eval
+//!
+//! The proof that prediction is worth having (BENCHMARK.md): generated scenes and a generated
+//! biped, a headless simulation that drives the same character over the same terrain with the
+//! same frames once with reactive foot IK and once with prediction, and the motion-quality
+//! metrics of both.
+//!
+//! - [`gait`]: the procedural biped and its walk, run and idle clips.
+//! - [`scenes`]: terrains for every scenario.
+//! - [`sim`]: the simulation.
+//! - [`metrics`]: penetration, swing collisions, float, skating, pelvis jerk, landing error,
+//!   reaction lead and over-reach.
+
+pub mod gait;
+pub mod metrics;
+pub mod scenes;
+pub mod sim;
+
+use predict_core::terrain::{TerrainError, TriangleTerrain};
+
+impl scenes::Scene {
+    /// The scene as a terrain.
+    ///
+    /// # Errors
+    /// [`TerrainError`] if the triangles are invalid (never for the generated scenes).
+    pub fn terrain(&self) -> Result<TriangleTerrain, TerrainError> {
+        TriangleTerrain::new(self.vertices.clone(), self.triangles.clone())
+    }
+}

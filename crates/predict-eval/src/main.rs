@@ -1,0 +1,189 @@
+//! `predict-eval`: runs every scenario with reactive and predictive foot IK and prints the
+//! motion-quality metrics. `predict-eval --help` lists the options.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use predict_core::config::PredictConfig;
+use predict_eval::metrics::{Metrics, measure};
+use predict_eval::scenes::{self, Scene};
+use predict_eval::sim::{Character, Mode, Schedule, simulate};
+
+const HELP: &str = "\
+predict-eval: predictive versus reactive foot IK on generated scenarios
+
+USAGE:
+    predict-eval [OPTIONS]
+
+OPTIONS:
+    --scenario NAME     run only this scenario (repeatable; substring match); default: all
+    --fps LIST          frame rates, comma-separated (default: 30,60,144)
+    --duration SECONDS  simulated time per run (default: what keeps the character on the path)
+    --json PATH         also write every run as one JSON document
+    --list              list the scenarios and exit
+    -h, --help          this help
+";
+
+struct Args {
+    scenarios: Vec<String>,
+    fps: Vec<u32>,
+    duration: Option<f32>,
+    json: Option<PathBuf>,
+    list: bool,
+}
+
+fn parse() -> Result<Option<Args>, String> {
+    let mut a = Args { scenarios: Vec::new(), fps: vec![30, 60, 144], duration: None, json: None, list: false };
+    let mut it = std::env::args().skip(1);
+    while let Some(arg) = it.next() {
+        let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value (see --help)"));
+        match arg.as_str() {
+            "-h" | "--help" => return Ok(None),
+            "--scenario" => a.scenarios.push(value("--scenario")?),
+            "--fps" => {
+                a.fps = value("--fps")?
+                    .split(',')
+                    .map(|s| s.trim().parse::<u32>().ok().filter(|&f| f > 0).ok_or_else(|| format!("--fps: `{s}` is not a positive integer")))
+                    .collect::<Result<_, _>>()?;
+            }
+            "--duration" => {
+                let v = value("--duration")?;
+                a.duration = Some(v.parse::<f32>().ok().filter(|d| d.is_finite() && *d > 0.0).ok_or_else(|| format!("--duration: `{v}` is not a positive number of seconds"))?);
+            }
+            "--json" => a.json = Some(PathBuf::from(value("--json")?)),
+            "--list" => a.list = true,
+            other => return Err(format!("unknown argument `{other}` (see --help)")),
+        }
+    }
+    Ok(Some(a))
+}
+
+/// One scenario: a scene and the schedule driving the character over it.
+fn scenarios() -> Vec<(Scene, Schedule)> {
+    let mut v: Vec<(Scene, Schedule)> = scenes::all().into_iter().map(|s| (s, Schedule::Walk)).collect();
+    let mut f = scenes::flat();
+    f.name = "flat_run".into();
+    v.push((f, Schedule::Run));
+    let mut s = scenes::stairs(15, true);
+    s.name = "stairs_up_15cm_run".into();
+    v.push((s, Schedule::Run));
+    let mut f = scenes::flat();
+    f.name = "flat_walk_to_run".into();
+    v.push((f, Schedule::WalkToRun { at: 2.0 }));
+    let mut s = scenes::stairs(15, true);
+    s.name = "stairs_up_15cm_walk_to_run".into();
+    v.push((s, Schedule::WalkToRun { at: 2.0 }));
+    let mut i = scenes::flat();
+    i.name = "flat_idle_walk_idle".into();
+    v.push((i, Schedule::IdleWalkIdle { start: 1.0, stop: 5.0 }));
+    v
+}
+
+fn main() -> ExitCode {
+    let args = match parse() {
+        Ok(Some(a)) => a,
+        Ok(None) => {
+            print!("{HELP}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let all = scenarios();
+    if args.list {
+        for (s, sch) in &all {
+            println!("{} ({})", s.name, sch.name());
+        }
+        return ExitCode::SUCCESS;
+    }
+    let chosen: Vec<_> = all.iter().filter(|(s, _)| args.scenarios.is_empty() || args.scenarios.iter().any(|n| s.name.contains(n.as_str()))).collect();
+    if chosen.is_empty() {
+        eprintln!("error: no scenario matches {:?} (see --list)", args.scenarios);
+        return ExitCode::from(2);
+    }
+    let character = Character::generated();
+    let config = PredictConfig::default();
+    let mut runs = Vec::new();
+    println!(
+        "{:<32} {:>4} {:<10} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7} {:>9} {:>8} {:>8} {:>5}",
+        "scenario", "fps", "mode", "pen_max", "pen>5%", "coll", "clear_cm", "float_mm", "skate", "jerk_rms", "land_p95", "lead_ms", "reach"
+    );
+    for (i, (scene, schedule)) in chosen.iter().enumerate() {
+        eprintln!("[{}/{}] {}", i + 1, chosen.len(), scene.name);
+        let terrain = match scene.terrain() {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: scenario {}: {e}", scene.name);
+                return ExitCode::FAILURE;
+            }
+        };
+        for &fps in &args.fps {
+            for mode in [Mode::Reactive, Mode::Predictive] {
+                let run = match simulate(&terrain, &character, *schedule, mode, fps, args.duration.unwrap_or(schedule.duration()), &config) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        eprintln!("error: scenario {} at {fps} Hz: {e}", scene.name);
+                        return ExitCode::FAILURE;
+                    }
+                };
+                let m = measure(&run, &terrain, &config);
+                print_row(&scene.name, fps, mode, &m);
+                runs.push(serde_json::json!({
+                    "scenario": scene.name,
+                    "character": character.name,
+                    "mode": mode.name(),
+                    "fps": fps,
+                    "frames": m.frames,
+                    "penetration_max_mm": m.penetration_max_mm,
+                    "penetration_frames_over_5mm_pct": m.penetration_frames_over_5mm_pct,
+                    "swing_collision_frames": m.swing_collision_frames,
+                    "min_swing_clearance_cm": m.min_swing_clearance_cm,
+                    "stance_float_max_mm": m.stance_float_max_mm,
+                    "skating_ratio": m.skating_ratio,
+                    "pelvis_jerk_rms": m.pelvis_jerk_rms,
+                    "landing_error_cm_p95": m.landing_error_cm_p95,
+                    "reaction_lead_ms": m.reaction_lead_ms,
+                    "over_reach_frames": m.over_reach_frames,
+                    "penetration_stance_max_mm": m.penetration_stance_max_mm,
+                    "penetration_swing_max_mm": m.penetration_swing_max_mm,
+                    "prediction_queries": run.prediction_queries,
+                    "reactive_traces": run.reactive_traces,
+                }));
+            }
+        }
+    }
+    if let Some(path) = &args.json {
+        let doc = serde_json::json!({ "runs": runs });
+        let text = serde_json::to_string_pretty(&doc).expect("JSON of plain numbers");
+        let tmp = path.with_extension("json.tmp");
+        if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            let _ = std::fs::remove_file(&tmp);
+            return ExitCode::FAILURE;
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
+fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
+    let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.2}"));
+    println!(
+        "{:<32} {:>4} {:<10} {:>8.1} {:>7.2} {:>6} {:>8.2} {:>8.1} {:>7.3} {:>9.2} {:>8} {:>8} {:>5}",
+        name,
+        fps,
+        mode.name(),
+        m.penetration_max_mm,
+        m.penetration_frames_over_5mm_pct,
+        m.swing_collision_frames,
+        m.min_swing_clearance_cm,
+        m.stance_float_max_mm,
+        m.skating_ratio,
+        m.pelvis_jerk_rms,
+        opt(m.landing_error_cm_p95),
+        opt(m.reaction_lead_ms),
+        m.over_reach_frames
+    );
+}

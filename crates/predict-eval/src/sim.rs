@@ -1,0 +1,328 @@
+//! A headless locomotion simulation: a character driven along +Z over a terrain by a gait
+//! schedule, its clips blended in one sync group and fed to [`FootIk`], legs solved by two-bone IK.
+//!
+//! The same input drives both modes; only `is_apply_predict_ik` differs.
+
+use predict_core::blend::SyncGroup;
+use predict_core::clip::Clip;
+use predict_core::config::PredictConfig;
+use predict_core::glam::{Quat, Vec3};
+use predict_core::ik::{TwoBone, solve_two_bone};
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, SolveError};
+use predict_core::terrain::{Ray, Terrain, TriangleTerrain};
+
+use crate::gait::{self, GaitParams, Rig};
+
+/// Which foot IK drives the legs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// The ALS-style baseline alone.
+    Reactive,
+    /// Prediction, blended with the baseline as SPEC §5 says.
+    Predictive,
+}
+
+impl Mode {
+    /// `reactive` or `predictive`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Reactive => "reactive",
+            Self::Predictive => "predictive",
+        }
+    }
+}
+
+/// A biped: its rig and clips.
+#[derive(Clone, Debug)]
+pub struct Character {
+    /// Name used in reports.
+    pub name: String,
+    /// Proportions.
+    pub rig: Rig,
+    /// Standing clip.
+    pub idle: Clip,
+    /// Forward walk.
+    pub walk: Clip,
+    /// Forward run.
+    pub run: Clip,
+}
+
+impl Character {
+    /// The project's generated biped.
+    #[must_use]
+    pub fn generated() -> Self {
+        let rig = Rig::default();
+        Self {
+            name: "generated_biped".into(),
+            rig,
+            idle: gait::make_idle(&rig),
+            walk: gait::make_clip(&rig, &GaitParams::WALK, predict_core::clip::Direction::F),
+            run: gait::make_clip(&rig, &GaitParams::RUN, predict_core::clip::Direction::F),
+        }
+    }
+}
+
+/// How the character moves over time: movement (0 idle, 1 moving) and gait (0 walk, 1 run)
+/// weights as functions of time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Schedule {
+    /// Walk the whole time.
+    Walk,
+    /// Run the whole time.
+    Run,
+    /// Walk, switching to a run over 0.4 s at `at` seconds.
+    WalkToRun {
+        /// Switch time, seconds.
+        at: f32,
+    },
+    /// Stand, walk from `start` to `stop` seconds (0.5 s blends), stand again.
+    IdleWalkIdle {
+        /// Start of walking.
+        start: f32,
+        /// End of walking.
+        stop: f32,
+    },
+}
+
+impl Schedule {
+    /// `(move weight, run weight)` at time `t`.
+    #[must_use]
+    pub fn weights(self, t: f32) -> (f32, f32) {
+        match self {
+            Self::Walk => (1.0, 0.0),
+            Self::Run => (1.0, 1.0),
+            Self::WalkToRun { at } => (1.0, ((t - at) / 0.4).clamp(0.0, 1.0)),
+            Self::IdleWalkIdle { start, stop } => {
+                let m = ((t - start) / 0.5).clamp(0.0, 1.0).min(((stop - t) / 0.5).clamp(0.0, 1.0));
+                (m, 0.0)
+            }
+        }
+    }
+
+    /// Simulated seconds that keep the character on a scene's 12 m path.
+    #[must_use]
+    pub fn duration(self) -> f32 {
+        match self {
+            Self::Walk => 8.0,
+            Self::Run => 3.4,
+            Self::WalkToRun { at } => at + (12.0 - 1.4 * at) / 3.5,
+            Self::IdleWalkIdle { stop, .. } => stop + 1.5,
+        }
+    }
+
+    /// Name used in reports.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Walk => "walk",
+            Self::Run => "run",
+            Self::WalkToRun { .. } => "walk_to_run",
+            Self::IdleWalkIdle { .. } => "idle_walk_idle",
+        }
+    }
+}
+
+/// One foot in one frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootFrame {
+    /// Animated ankle, world space.
+    pub raw_ankle: Vec3,
+    /// Ankle after IK (the target, clamped to the leg's reach), world space.
+    pub ankle: Vec3,
+    /// Animated toe, world space.
+    pub toe: Vec3,
+    /// Hip after the pelvis offset, world space.
+    pub hip: Vec3,
+    /// Ground tilt applied to the foot (`tilt * animated rotation`).
+    pub tilt: Quat,
+    /// Whether the foot is in a swing.
+    pub in_swing: bool,
+    /// Whether the IK target was out of the leg's reach.
+    pub over_reach: bool,
+    /// The predicted landing ankle of the current swing, when prediction planned one.
+    pub predicted_landing: Option<Vec3>,
+}
+
+/// One simulated frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// Time, seconds.
+    pub time: f32,
+    /// Root position, world space.
+    pub root: Vec3,
+    /// Pelvis height, world space (root + hip height + pelvis offset).
+    pub pelvis: f32,
+    /// The feet.
+    pub feet: [FootFrame; 2],
+}
+
+/// A whole run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// Frames per second.
+    pub fps: u32,
+    /// The frames.
+    pub frames: Vec<Frame>,
+    /// Terrain queries made by the predictor.
+    pub prediction_queries: u64,
+    /// Traces made by the reactive baseline.
+    pub reactive_traces: u64,
+}
+
+/// Ground height under `(x, z)`: a ray from high above (`None` over a hole).
+#[must_use]
+pub fn ground_height<T: Terrain + ?Sized>(terrain: &T, x: f32, z: f32) -> Option<f32> {
+    let top = 50.0;
+    terrain.cast_ray(&Ray::new(Vec3::new(x, top, z), Vec3::NEG_Y, 100.0)).ok().flatten().map(|h| h.point.y)
+}
+
+/// The root (capsule bottom) height along the path: the ground under `x = 0` sampled every
+/// centimetre, smoothed with a raised-cosine window 0.8 m wide (as a capsule gliding over stair
+/// noses would be), read back with Catmull–Rom interpolation. Smooth in time, so both modes share
+/// a root without jerk of its own.
+#[derive(Clone, Debug)]
+pub struct RootProfile {
+    start: f32,
+    step: f32,
+    heights: Vec<f32>,
+}
+
+impl RootProfile {
+    /// Samples the profile over `z ∈ [from, to]`.
+    #[must_use]
+    pub fn new<T: Terrain + ?Sized>(terrain: &T, from: f32, to: f32) -> Self {
+        let step = 0.01;
+        let half = 40; // 0.4 m each side
+        let n = ((to - from) / step).ceil() as usize + 1;
+        let raw: Vec<Option<f32>> =
+            (0..n + 2 * half).map(|i| ground_height(terrain, 0.0, from + (i as f32 - half as f32) * step)).collect();
+        let window: Vec<f32> =
+            (0..=2 * half).map(|k| 0.5 + 0.5 * ((k as f32 - half as f32) / half as f32 * core::f32::consts::PI).cos()).collect();
+        let heights = (0..n)
+            .map(|i| {
+                let (mut sum, mut weight) = (0.0, 0.0);
+                for (k, w) in window.iter().enumerate() {
+                    if let Some(h) = raw[i + k] {
+                        sum += h * w;
+                        weight += w;
+                    }
+                }
+                if weight > 0.0 { sum / weight } else { 0.0 }
+            })
+            .collect();
+        Self { start: from, step, heights }
+    }
+
+    /// Height and its slope `dy/dz` at `z` (clamped to the sampled range).
+    #[must_use]
+    pub fn at(&self, z: f32) -> (f32, f32) {
+        let n = self.heights.len();
+        let x = ((z - self.start) / self.step).clamp(0.0, (n - 1) as f32);
+        let i = (x.floor() as usize).min(n.saturating_sub(2));
+        let s = x - i as f32;
+        let h = |j: isize| self.heights[j.clamp(0, n as isize - 1) as usize];
+        let (p0, p1, p2, p3) = (h(i as isize - 1), h(i as isize), h(i as isize + 1), h(i as isize + 2));
+        // Catmull–Rom.
+        let a = -0.5 * p0 + 1.5 * p1 - 1.5 * p2 + 0.5 * p3;
+        let b = p0 - 2.5 * p1 + 2.0 * p2 - 0.5 * p3;
+        let c = -0.5 * p0 + 0.5 * p2;
+        let y = ((a * s + b) * s + c) * s + p1;
+        let dy = ((3.0 * a * s + 2.0 * b) * s + c) / self.step;
+        (y, dy)
+    }
+}
+
+/// Simulates `duration` seconds at `fps` from `z = 0`.
+///
+/// # Errors
+/// [`SolveError`] if the solver refuses a frame (an invalid configuration).
+pub fn simulate(
+    terrain: &TriangleTerrain,
+    character: &Character,
+    schedule: Schedule,
+    mode: Mode,
+    fps: u32,
+    duration: f32,
+    config: &PredictConfig,
+) -> Result<Run, SolveError> {
+    let config = PredictConfig { is_apply_predict_ik: mode == Mode::Predictive, ..*config };
+    let rig = character.rig;
+    let clips = [&character.idle, &character.walk, &character.run];
+    let mut ik = FootIk::new(2);
+    let dt = 1.0 / fps as f32;
+    let frames = (duration * fps as f32).round() as usize;
+    let mut progress = 0.0f32;
+    let mut z = 0.0f32;
+    let mut out = Vec::with_capacity(frames);
+    let mut predicted = [None::<Vec3>; 2];
+    let top_speed = [&character.walk, &character.run].iter().map(|c| c.root_velocity.length()).fold(0.0, f32::max);
+    let profile = RootProfile::new(terrain, -1.0, top_speed * duration + 2.0);
+    for k in 0..frames {
+        let t = k as f32 * dt;
+        let (m, w) = schedule.weights(t);
+        let weights = [(1.0 - m).max(0.0), m * (1.0 - w), m * w];
+        // Keep a sliver of idle so the weights never all vanish.
+        let weights = if weights.iter().sum::<f32>() <= 0.0 { [1.0, 0.0, 0.0] } else { weights };
+        let lengths = clips.map(Clip::length);
+        let group = SyncGroup::new(&lengths, &weights).expect("generated weights are valid");
+        let leader_length = lengths[group.leader()];
+        // Followers keep the leader's progress; the root travels what the blended feet cover.
+        let speed: f32 = group.weights().iter().zip(&clips).map(|(b, c)| b * c.root_velocity.length() * c.length()).sum::<f32>() / leader_length;
+        if k > 0 {
+            progress = (progress + dt / leader_length).rem_euclid(1.0);
+            z += speed * dt;
+        }
+        let times = lengths.map(|l| progress * l);
+        let (root_y, slope) = profile.at(z);
+        let root = Vec3::new(0.0, root_y, z);
+        let mut legs = [LegPose::default(); 2];
+        for (side, leg) in legs.iter_mut().enumerate() {
+            let ankle = group.reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
+            let toe = group.reblend(&[0, 1, 2].map(|i| clips[i].toe_root_space(side, times[i])));
+            *leg = gait::leg_pose(&rig, side, ankle, toe);
+        }
+        let input = FrameInput {
+            dt: if k == 0 { 0.0 } else { dt },
+            root_position: root,
+            root_rotation: Quat::IDENTITY,
+            root_velocity: Vec3::new(0.0, slope * speed, speed),
+            yaw_rate: 0.0,
+            clips: &clips,
+            weights: &weights,
+            times: ClipTimes::PerClip(&times),
+            legs: &legs,
+            run_weight: w,
+            moving: m > 0.05,
+        };
+        let output = ik.update(&input, terrain, &config)?;
+        let targets = output.targets;
+        let mut frame = Frame { time: t, root, pelvis: root.y + rig.hip_height + targets.pelvis_offset.y, ..Frame::default() };
+        for side in 0..2 {
+            let debug = &output.debug[side];
+            if debug.in_swing {
+                if debug.swing_progress == 0.0 || predicted[side].is_none() {
+                    predicted[side] = if mode == Mode::Predictive { debug.plan.map(|p| p.landing) } else { None };
+                }
+            } else {
+                predicted[side] = None;
+            }
+            let leg = legs[side];
+            let hip = root + leg.hip + targets.pelvis_offset;
+            let bone = TwoBone { hip, knee: root + leg.knee + targets.pelvis_offset, ankle: root + leg.ankle + targets.pelvis_offset };
+            let solved = solve_two_bone(&bone, targets.feet()[side].ankle_world, Vec3::Z, 0.999);
+            frame.feet[side] = FootFrame {
+                raw_ankle: root + leg.ankle,
+                ankle: solved.ankle,
+                toe: root + leg.toe,
+                hip,
+                tilt: targets.feet()[side].tilt,
+                in_swing: debug.in_swing,
+                over_reach: solved.over_reach,
+                predicted_landing: predicted[side],
+            };
+        }
+        out.push(frame);
+    }
+    Ok(Run { fps, frames: out, prediction_queries: ik.prediction_queries(), reactive_traces: ik.reactive_traces() })
+}
