@@ -75,6 +75,14 @@ impl UpperHull {
         Some(a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x))
     }
 
+    /// The highest the hull gets over `[a, b]` (clamped to its ends); `None` for an empty hull.
+    #[must_use]
+    pub fn max_over(&self, a: f32, b: f32) -> Option<f32> {
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        let ends = self.height_at(a)?.max(self.height_at(b)?);
+        Some(self.points().iter().filter(|p| p.x > a && p.x < b).map(|p| p.y).fold(ends, f32::max))
+    }
+
     /// The highest point of the hull.
     #[must_use]
     pub fn max_height(&self) -> Option<f32> {
@@ -94,6 +102,8 @@ mod tests {
         assert!((h.height_at(0.2).unwrap() - 0.1).abs() < 1e-6);
         assert_eq!(h.height_at(-1.0), Some(0.0));
         assert_eq!(h.max_height(), Some(0.2));
+        assert_eq!(h.max_over(0.1, 0.5), Some(0.2));
+        assert!((h.max_over(0.6, 0.8).unwrap() - h.height_at(0.6).unwrap()).abs() < 1e-6);
     }
 
     #[test]

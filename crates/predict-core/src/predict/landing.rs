@@ -10,6 +10,10 @@ use crate::terrain::{BoxSweep, HitStatus, Ray, SweepHit, Terrain};
 /// Points sampled along the sole to rest the foot on the ground.
 const REST_SAMPLES: usize = 5;
 
+/// How far (metres) a sample may lie below the sole's supporting line for the ground to count as
+/// planar.
+const PLANAR_TOLERANCE: f32 = 0.01;
+
 /// How the foot rests once the box has found the highest ground under its footprint (`sole`):
 /// like a rigid sole on a rocker. The ground along the foot's centre line is sampled from heel to
 /// toe; the sole lies on the edge of those samples' upper hull that passes under the ankle (a
@@ -50,6 +54,13 @@ fn rest_foot<T: Terrain + ?Sized>(
     let p = hull.points();
     let i = p.partition_point(|q| q.x <= 0.0).clamp(1, p.len().max(2) - 1);
     let pitch = if p.len() >= 2 { (p[i].y - p[i - 1].y) / (p[i].x - p[i - 1].x) } else { 0.0 };
+    // A rigid sole only rocks onto planar ground (a slope). Over an edge (a step's nose, a curb)
+    // the samples fall away from the supporting line; the foot then stays level on the box's
+    // resting height, as the swing's flat-box profile assumes.
+    let line = |x: f32| p[i - 1].y + pitch * (x - p[i - 1].x);
+    if pts[..n].iter().any(|q| line(q.x) - q.y > PLANAR_TOLERANCE) || p.len() < 2 {
+        return (sole, Vec3::Y);
+    }
     let roll = if contact_normal.y > 0.5 { -contact_normal.dot(side) / contact_normal.y } else { 0.0 };
     let normal = (Vec3::Y - fwd * pitch - side * roll).normalize_or(Vec3::Y);
     // Never below the box's resting height by more than the foot's own slope explains.

@@ -231,7 +231,7 @@ const SLOPE_COS: f32 = 0.990_268; // cos 8°
 const MAX_TILT: f32 = 0.6;
 
 /// Clearance kept above the filtered path in the middle of a swing, metres.
-const SWING_CLEARANCE: f32 = 0.01;
+const SWING_CLEARANCE: f32 = 0.02;
 
 /// Predictive foot IK for one character, blended with the reactive baseline (SPEC §4, §5).
 ///
@@ -604,6 +604,8 @@ impl FootIk {
                     start_tilt: ground_tilt(start_normal, MAX_TILT),
                     end_tilt: ground_tilt(landing.normal, MAX_TILT),
                     clearance: SWING_CLEARANCE,
+                    spacing: debug.profile.spacing,
+                    foot_half: super::landing::foot_box_half_extents(config),
                 })
             });
         let foot = &mut self.feet[f];

@@ -30,6 +30,11 @@ pub struct SwingPlan {
     pub end_tilt: Quat,
     /// Clearance kept above the hull, metres.
     pub clearance: f32,
+    /// Half extents of the foot box (x width, y height, z length), metres.
+    pub foot_half: Vec3,
+    /// Distance between transition samples, metres: between two samples the foot box can cover
+    /// ground either saw, so the hull is read as its highest over this distance either side.
+    pub spacing: f32,
 }
 
 impl SwingPlan {
@@ -46,10 +51,27 @@ impl SwingPlan {
         let mut target = raw_ankle + Vec3::Y * (ground - root_height) + (normal - Vec3::Y) * foot_height;
         let centre = (raw_ankle + raw_toe) * 0.5;
         let along = Vec2::new(centre.x - self.start.x, centre.z - self.start.z).dot(self.direction);
-        if let Some(h) = self.hull.height_at(along.clamp(0.0, self.distance)) {
+        let s = along.clamp(0.0, self.distance);
+        if let Some(h) = self.hull.max_over(s - self.spacing, s + self.spacing) {
             // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
             let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));
-            let floor = h + self.clearance * fade + foot_height;
+            // The foot box's lowest corner (it tilts with the ground) must clear the path.
+            let d = raw_toe - raw_ankle;
+            let flat = Vec2::new(d.x, d.z);
+            let yaw = if flat.length_squared() > 1e-10 { crate::math::atan2(flat.x, flat.y) } else { 0.0 };
+            let rotation = self.tilt_at(u) * Quat::from_rotation_y(yaw);
+            let reach = flat.length() * 0.5;
+            let (back, front) = (reach - self.foot_half.z, reach + self.foot_half.z);
+            let mut lowest = f32::INFINITY;
+            for c in [
+                Vec3::new(self.foot_half.x, -foot_height, back),
+                Vec3::new(-self.foot_half.x, -foot_height, back),
+                Vec3::new(self.foot_half.x, -foot_height, front),
+                Vec3::new(-self.foot_half.x, -foot_height, front),
+            ] {
+                lowest = lowest.min((rotation * c).y);
+            }
+            let floor = h + self.clearance * fade - lowest;
             if target.y < floor {
                 target.y = floor;
             }

@@ -33,6 +33,8 @@ pub struct SwingProfile {
     pub count: usize,
     /// Upper convex hull of start, transition points with ground, and end.
     pub hull: UpperHull,
+    /// Distance between neighbouring samples (start, transition points, end), metres.
+    pub spacing: f32,
 }
 
 impl SwingProfile {
@@ -115,5 +117,6 @@ pub fn profile_swing<T: Terrain + ?Sized>(
     pts[n] = Vec2::new(distance, end_sole);
     n += 1;
     out.hull = UpperHull::from_sorted(&pts[..n]);
+    out.spacing = distance / (count + 1) as f32;
     Ok(())
 }

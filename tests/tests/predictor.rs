@@ -1,0 +1,272 @@
+//! Predictor behaviour on the generated biped and scenes: flat-ground agreement, landings on the
+//! swept ground at the predicted time, frame-rate independence, smooth rejections, quadrupeds.
+
+use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
+use predict_core::config::PredictConfig;
+use predict_core::curve::{Key, Vec3Curve};
+use predict_core::glam::{Quat, Vec3};
+use predict_core::phase::{FootSwing, PhaseCurves};
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, Rejection};
+use predict_core::terrain::{HitStatus, TriangleTerrain};
+use predict_eval::gait;
+use predict_eval::scenes;
+use predict_eval::sim::{Character, Mode, Schedule, simulate};
+
+fn walk_frames(terrain: &TriangleTerrain, fps: u32, seconds: f32, config: &PredictConfig, mut each: impl FnMut(usize, &predict_core::predict::FrameOutput)) {
+    let c = Character::generated();
+    let clips = [&c.walk];
+    let mut ik = FootIk::new(2);
+    let n = (seconds * fps as f32) as usize;
+    for k in 0..n {
+        let t = k as f32 / fps as f32;
+        let times = [t % c.walk.length()];
+        let legs = [0, 1].map(|s| gait::leg_pose(&c.rig, s, c.walk.ankle_root_space(s, times[0]), c.walk.toe_root_space(s, times[0])));
+        let input = FrameInput {
+            dt: if k == 0 { 0.0 } else { 1.0 / fps as f32 },
+            root_position: Vec3::new(0.0, 0.0, 1.4 * t),
+            root_rotation: Quat::IDENTITY,
+            root_velocity: Vec3::Z * 1.4,
+            yaw_rate: 0.0,
+            clips: &clips,
+            weights: &[1.0],
+            times: ClipTimes::PerClip(&times),
+            legs: &legs,
+            run_weight: 0.0,
+            moving: true,
+        };
+        let out = ik.update(&input, terrain, config).unwrap();
+        each(k, out);
+    }
+}
+
+#[test]
+fn flat_ground_prediction_agrees_with_reactive_within_1mm() {
+    let terrain = scenes::flat().terrain().unwrap();
+    let c = Character::generated();
+    let config = PredictConfig::default();
+    let r = simulate(&terrain, &c, Schedule::Walk, Mode::Reactive, 60, 6.0, &config).unwrap();
+    let p = simulate(&terrain, &c, Schedule::Walk, Mode::Predictive, 60, 6.0, &config).unwrap();
+    for (a, b) in r.frames.iter().zip(&p.frames) {
+        assert!((a.pelvis - b.pelvis).abs() < 1e-3, "pelvis at {}: {} vs {}", a.time, a.pelvis, b.pelvis);
+        for side in 0..2 {
+            let d = a.feet[side].ankle.distance(b.feet[side].ankle);
+            assert!(d < 1e-3, "foot {side} at {}: {d} m apart", a.time);
+        }
+    }
+    // Prediction ran (it is not reactive in disguise) and made far fewer terrain queries.
+    assert!(p.prediction_queries > 10);
+    assert!(p.prediction_queries * 5 < r.reactive_traces, "{} vs {}", p.prediction_queries, r.reactive_traces);
+}
+
+#[test]
+fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
+    // Curbs of 10 and 20 cm: flat treads, so the foot rests on the box's own contact height.
+    let terrain = scenes::single_box(20, 3.37).terrain().unwrap();
+    let config = PredictConfig::default();
+    let mut checked = 0;
+    let mut pending: [Option<Vec3>; 2] = [None; 2];
+    let mut arrivals = 0;
+    let mut prev_swing = [false; 2];
+    walk_frames(&terrain, 60, 7.0, &config, |_, out| {
+        for f in 0..2 {
+            let d = &out.debug[f];
+            if d.in_swing && d.swing_progress == 0.0 {
+                if let (Some(plan), Some(hit)) = (d.plan, d.landing.hit) {
+                    if hit.status == HitStatus::Clear && hit.normal.y > 0.999 && (plan.end_tilt * Vec3::Y).y > 0.999 {
+                        let sweep = d.landing.sweep.unwrap();
+                        let sole = sweep.center.y - sweep.half_extents.y - hit.time_of_impact;
+                        assert!((plan.landing.y - (sole + config.foot_height_modify)).abs() < 1e-4, "{} vs {}", plan.landing.y, sole);
+                        checked += 1;
+                    }
+                }
+                pending[f] = d.plan.map(|p| p.landing);
+            }
+            if prev_swing[f] && !d.in_swing {
+                if let Some(landing) = pending[f].take() {
+                    let at = out.targets.feet()[f].ankle_world;
+                    assert!(at.distance(landing) < 1e-3, "foot {f} touched down at {at}, predicted {landing}");
+                    arrivals += 1;
+                }
+            }
+            prev_swing[f] = d.in_swing;
+        }
+    });
+    assert!(checked >= 5, "{checked} landings checked");
+    assert!(arrivals >= 5, "{arrivals} arrivals checked");
+}
+
+#[test]
+fn landings_agree_at_30_60_and_144_hz() {
+    let terrain = scenes::bumps(5, 0.6, 2).terrain().unwrap();
+    let config = PredictConfig::default();
+    let landings = |fps: u32| {
+        let mut v: [Vec<Vec3>; 2] = [Vec::new(), Vec::new()];
+        walk_frames(&terrain, fps, 6.0, &config, |_, out| {
+            for f in 0..2 {
+                let d = &out.debug[f];
+                if d.in_swing && d.swing_progress == 0.0 {
+                    if let Some(p) = d.plan {
+                        v[f].push(p.landing);
+                    }
+                }
+            }
+        });
+        v
+    };
+    let (a, b, c) = (landings(30), landings(60), landings(144));
+    for f in 0..2 {
+        let n = a[f].len().min(b[f].len()).min(c[f].len());
+        assert!(n >= 5, "foot {f}: {n} landings");
+        for i in 0..n {
+            assert!(a[f][i].distance(b[f][i]) < 5e-3 && b[f][i].distance(c[f][i]) < 5e-3, "foot {f} landing {i}: {} {} {}", a[f][i], b[f][i], c[f][i]);
+        }
+    }
+}
+
+/// Rejections hand over to reactive IK smoothly: the final offsets change per frame by no more
+/// than the blend and the reactive interpolation allow.
+#[test]
+fn rejections_never_jump() {
+    let config = PredictConfig::default();
+    let dt = 1.0 / 60.0;
+    // A wall too high to step over (transition), a tall block (landing too high / start inside),
+    // and a pit (no landing hit).
+    let cases = [
+        ("wall", scenes::single_box(80, 3.0)),
+        ("pit", {
+            let mut s = scenes::single_box(10, 3.0);
+            for v in &mut s.vertices {
+                if v.z > 3.5 {
+                    v.y -= 2.0;
+                }
+            }
+            s
+        }),
+    ];
+    for (name, scene) in cases {
+        let terrain = scene.terrain().unwrap();
+        let mut prev: Option<[Vec3; 2]> = None;
+        let mut prev_pelvis = 0.0f32;
+        let mut rejections = 0;
+        walk_frames(&terrain, 60, 6.0, &config, |k, out| {
+            rejections += out.debug[..2].iter().filter(|d| d.in_swing && d.swing_progress == 0.0 && d.rejection.is_some()).count();
+            let offs = [0, 1].map(|f| out.targets.feet()[f].offset_world);
+            if let Some(p) = prev {
+                for f in 0..2 {
+                    // Reactive IK moves at most 30/s of a gap below 2.5 m; the blend at
+                    // feet_interp_speed of the gap between the two.
+                    let bound = 2.5 * 30.0 * dt + 2.5 * config.feet_interp_speed * dt;
+                    let step = offs[f].distance(p[f]);
+                    assert!(step <= bound, "{name}: foot {f} offset jumped {step} m at frame {k}");
+                }
+                let pj = (out.targets.pelvis_offset.y - prev_pelvis).abs();
+                assert!(pj <= 2.5 * 15.0 * dt + 2.5 * config.feet_interp_speed * dt, "{name}: pelvis jumped {pj} at {k}");
+            }
+            prev = Some(offs);
+            prev_pelvis = out.targets.pelvis_offset.y;
+        });
+        assert!(rejections > 0, "{name}: the scene should reject a prediction");
+    }
+}
+
+#[test]
+fn rejection_reasons_name_the_obstacle() {
+    let terrain = scenes::single_box(80, 3.0).terrain().unwrap();
+    let config = PredictConfig::default();
+    let mut seen = Vec::new();
+    walk_frames(&terrain, 60, 4.0, &config, |_, out| {
+        for d in &out.debug[..2] {
+            if let Some(r) = d.rejection {
+                if d.in_swing && d.swing_progress == 0.0 {
+                    seen.push(r);
+                }
+            }
+        }
+    });
+    assert!(
+        seen.iter().any(|r| matches!(r, Rejection::TransitionTooHigh { .. } | Rejection::LandingTooHigh { .. })),
+        "{seen:?}"
+    );
+}
+
+/// A four-footed trot: diagonal pairs swing together, each foot with its own phase curve, the
+/// same code path as a biped.
+#[test]
+fn quadruped_trots_over_bumps_with_four_predicted_feet() {
+    let length = 0.8;
+    let speed = 1.5;
+    let mut feet = Vec::new();
+    let mut swings = Vec::new();
+    // Feet: 0 front-left, 1 front-right, 2 hind-left, 3 hind-right; diagonals 0+3 and 1+2.
+    for (f, (x, z, lift)) in [(0.15, 0.5, 0.0), (-0.15, 0.5, 0.4), (0.15, -0.5, 0.4), (-0.15, -0.5, 0.0)].into_iter().enumerate() {
+        let _ = f;
+        let mut ankle = Vec::new();
+        let mut toe = Vec::new();
+        for k in 0..=48 {
+            let t = length * k as f32 / 48.0;
+            let s = ((t - lift) / length).rem_euclid(1.0);
+            let half = speed * length * 0.25;
+            let (along, h) = if s < 0.5 {
+                let u = s * 2.0;
+                (-half + 2.0 * half * u, 0.08 * (u * core::f32::consts::PI).sin())
+            } else {
+                (half - 2.0 * half * (s - 0.5) * 2.0, 0.0)
+            };
+            let p = Vec3::new(x, 0.06 + h, z + along);
+            ankle.push(Key::linear(t, p));
+            toe.push(Key::linear(t, p + Vec3::new(0.0, -0.04, 0.06)));
+        }
+        feet.push(FootCurves { ankle_root_space: Vec3Curve::new(ankle).unwrap(), toe_root_space: Vec3Curve::new(toe).unwrap() });
+        swings.push(vec![FootSwing::new(lift, length * 0.5)]);
+    }
+    let clip = Clip {
+        schema_version: CLIP_SCHEMA_VERSION,
+        name: "trot".into(),
+        gait: Gait::Walk,
+        direction: Direction::F,
+        phases: PhaseCurves::new(length, true, swings).unwrap(),
+        feet,
+        sync_markers: vec![],
+        root_velocity: Vec3::Z * speed,
+    };
+    let terrain = scenes::bumps(5, 0.6, 2).terrain().unwrap();
+    let config = PredictConfig::default().with_foot_height_modify(0.06).with_foot_box_trace_half_size(Vec3::new(0.03, 0.05, 0.04));
+    let clips = [&clip];
+    let mut ik = FootIk::new(4);
+    let mut plans = [0; 4];
+    for k in 0..360 {
+        let t = k as f32 / 60.0;
+        let times = [t % length];
+        let legs: Vec<LegPose> = (0..4)
+            .map(|f| {
+                let a = clip.ankle_root_space(f, times[0]);
+                LegPose { hip: Vec3::new(a.x, 0.5, clip.feet[f].ankle_root_space.keys()[0].value.z), knee: a + Vec3::Y * 0.2, ankle: a, toe: clip.toe_root_space(f, times[0]) }
+            })
+            .collect();
+        let input = FrameInput {
+            dt: if k == 0 { 0.0 } else { 1.0 / 60.0 },
+            root_position: Vec3::new(0.0, 0.0, speed * t),
+            root_rotation: Quat::IDENTITY,
+            root_velocity: Vec3::Z * speed,
+            yaw_rate: 0.0,
+            clips: &clips,
+            weights: &[1.0],
+            times: ClipTimes::PerClip(&times),
+            legs: &legs,
+            run_weight: 0.0,
+            moving: true,
+        };
+        let out = ik.update(&input, &terrain, &config).unwrap();
+        assert_eq!(out.targets.feet().len(), 4);
+        for f in 0..4 {
+            let d = &out.debug[f];
+            if d.in_swing && d.swing_progress == 0.0 && d.plan.is_some() {
+                plans[f] += 1;
+            }
+            assert!(out.targets.feet()[f].ankle_world.is_finite());
+        }
+    }
+    for (f, n) in plans.iter().enumerate() {
+        assert!(*n >= 5, "foot {f} planned {n} swings");
+    }
+}
