@@ -1,9 +1,10 @@
-//! Debug: swing frames whose foot box penetrates.
+//! Debug: frames where a foot box penetrates.
 use predict_core::config::PredictConfig;
 use predict_eval::scenes;
-use predict_eval::sim::{Character, Mode, Schedule, simulate, ground_height};
+use predict_eval::metrics::foot_gap;
+use predict_eval::sim::{Character, Mode, Schedule, simulate};
 fn main() {
-    let name = std::env::args().nth(1).unwrap_or("stairs_up_15cm".into());
+    let name = std::env::args().nth(1).unwrap_or("bumps_2cm_30cm_seed1".into());
     let scene = scenes::all().into_iter().find(|s| s.name == name).unwrap();
     let terrain = scene.terrain().unwrap();
     let c = Character::generated();
@@ -12,11 +13,9 @@ fn main() {
     for (k, f) in run.frames.iter().enumerate() {
         for s in 0..2 {
             let l = &f.feet[s];
-            let front = l.ankle + (l.toe - l.raw_ankle) * 1.5;
-            let g = ground_height(&terrain, l.ankle.x, l.ankle.z).unwrap_or(-9.0);
-            let gf = ground_height(&terrain, front.x, front.z).unwrap_or(-9.0);
-            if l.in_swing && (l.ankle.y - 0.1 < gf - 0.005 || l.ankle.y - 0.1 < g - 0.005) {
-                println!("{k:4} foot {s} ank z {:.3} y {:.3} raw y {:.3} | sole {:.3} gnd@ank {:.3} gnd@front {:.3} pred {:?} reach {}", l.ankle.z, l.ankle.y, l.raw_ankle.y, l.ankle.y - 0.1, g, gf, l.predicted_landing, l.over_reach);
+            let g = foot_gap(&terrain, l, &cfg).unwrap_or(9.0);
+            if g < -0.005 || g > 0.02 && !l.in_swing {
+                println!("{k:4} foot {s} sw {} ank {:.3} {:.3} raw {:.3} gap {:+.4} tilt {:?} reach {}", l.in_swing as u8, l.ankle.z, l.ankle.y, l.raw_ankle.y, g, l.tilt * predict_core::glam::Vec3::Y, l.over_reach);
             }
         }
     }

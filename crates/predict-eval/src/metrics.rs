@@ -51,7 +51,7 @@ pub struct Metrics {
 /// `None` with no ground under it. The box is the foot: its sole `foot_height_modify` below the
 /// ankle along the foot's tilted up, reaching from the ankle toward the toe, turned by the foot's
 /// yaw and ground tilt. The gap is how far the box can drop (or must rise) to touch the terrain.
-fn foot_gap<T: Terrain + ?Sized>(terrain: &T, f: &FootFrame, config: &PredictConfig) -> Option<f32> {
+pub fn foot_gap<T: Terrain + ?Sized>(terrain: &T, f: &FootFrame, config: &PredictConfig) -> Option<f32> {
     let half = foot_box_half_extents(config);
     let yaw = foot_yaw(f.raw_ankle, f.toe, 0.0);
     let rotation = f.tilt * Quat::from_rotation_y(yaw);

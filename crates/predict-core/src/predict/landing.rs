@@ -24,6 +24,7 @@ fn rest_foot<T: Terrain + ?Sized>(
     terrain: &T,
     query: &LandingQuery,
     sole: f32,
+    contact: Vec3,
     contact_normal: Vec3,
     half: Vec3,
     config: &PredictConfig,
@@ -63,8 +64,27 @@ fn rest_foot<T: Terrain + ?Sized>(
     }
     let roll = if contact_normal.y > 0.5 { -contact_normal.dot(side) / contact_normal.y } else { 0.0 };
     let normal = (Vec3::Y - fwd * pitch - side * roll).normalize_or(Vec3::Y);
-    // Never below the box's resting height by more than the foot's own slope explains.
-    (ground.min(sole), normal)
+    // The tilted sole must stay on or above everything under the footprint, off the centre line
+    // too: sweep the tilted foot box down onto the ground (exact, separating axes).
+    let _ = contact;
+    let tilt = glam::Quat::from_rotation_arc(Vec3::Y, normal);
+    let rotation = tilt * glam::Quat::from_rotation_y(query.yaw);
+    let sole_point = Vec3::new(a.x, ground, a.z);
+    // Box centre relative to the sole point under the ankle, in the tilted foot frame.
+    let offset = rotation * Vec3::new(0.0, half.y, reach);
+    let lift = (sole - ground).max(0.0) + 0.02;
+    let sweep = BoxSweep {
+        center: sole_point + offset + Vec3::Y * lift,
+        half_extents: half,
+        rotation,
+        direction: Vec3::NEG_Y,
+        max_distance: lift + config.vertical_trace_height,
+    };
+    match terrain.sweep_box(&sweep) {
+        Ok(Some(h)) if h.status == HitStatus::Clear => (ground + lift - h.time_of_impact, normal),
+        // Touching already at the lifted start, or nothing found: stay level on the box's rest.
+        _ => (sole, Vec3::Y),
+    }
 }
 
 /// The foot box of the configuration in [`BoxSweep`] terms: half extents along the box's own
@@ -153,7 +173,8 @@ pub fn find_landing<T: Terrain + ?Sized>(
             }
         }
     };
-    let (ground, normal) = rest_foot(terrain, query, sole, normal, half, config);
+    let contact = trace.retry_hit.or(trace.hit).map_or(Vec3::new(query.ankle_world.x, sole, query.ankle_world.z), |h| h.point);
+    let (ground, normal) = rest_foot(terrain, query, sole, contact, normal, half, config);
     if ground - raw_sole > vth {
         return Err(Rejection::LandingTooHigh { height: ground - raw_sole });
     }
