@@ -1,0 +1,203 @@
+//! Predictor benchmarks: one whole prediction at a lift-off, one ordinary frame, the reactive
+//! baseline's frame, and a crowd of 10,000 characters for one 60 Hz frame on a 1M-triangle
+//! terrain, all on one core.
+//!
+//! Run: `cargo bench -p predict-core --bench predict`.
+
+use core::hint::black_box;
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use glam::{Quat, Vec3};
+use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
+use predict_core::config::PredictConfig;
+use predict_core::curve::{Key, Vec3Curve};
+use predict_core::phase::PhasePlacement;
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
+use predict_core::terrain::TriangleTerrain;
+
+const SPEED: f32 = 1.4;
+const CYCLE: f32 = 1.1;
+
+/// A forward walk in place: feet planted for half the cycle, swinging in an arc for the other.
+fn walk() -> Clip {
+    let half = SPEED * CYCLE * 0.25;
+    let feet = (0..2)
+        .map(|side| {
+            let x = if side == 0 { 0.1 } else { -0.1 };
+            let lift = if side == 0 { 0.0 } else { 0.5 };
+            let (mut ankle, mut toe) = (Vec::new(), Vec::new());
+            for k in 0..=66 {
+                let t = CYCLE * k as f32 / 66.0;
+                let s = (t / CYCLE - lift).rem_euclid(1.0);
+                let (along, h) = if s < 0.5 {
+                    let u = s * 2.0;
+                    (-half + 2.0 * half * u, 0.1 * (u * core::f32::consts::PI).sin())
+                } else {
+                    (half - 4.0 * half * (s - 0.5), 0.0)
+                };
+                let p = Vec3::new(x, 0.1 + h, along);
+                ankle.push(Key::linear(t, p));
+                toe.push(Key::linear(t, p + Vec3::new(0.0, -0.08, 0.13)));
+            }
+            FootCurves { ankle_root_space: Vec3Curve::new(ankle).unwrap(), toe_root_space: Vec3Curve::new(toe).unwrap() }
+        })
+        .collect();
+    Clip {
+        schema_version: CLIP_SCHEMA_VERSION,
+        name: "Walk_F".into(),
+        gait: Gait::Walk,
+        direction: Direction::F,
+        phases: PhasePlacement::biped(0.0).place(CYCLE, &[]).unwrap(),
+        feet,
+        sync_markers: vec![],
+        root_velocity: Vec3::Z * SPEED,
+    }
+}
+
+fn height(x: f32, z: f32) -> f32 {
+    0.6 * (x * 0.25).sin() * (z * 0.2).cos() + ((x + z) * 0.6).floor() * 0.05 % 0.3 + 0.03 * (x * 7.0).sin() * (z * 5.0).sin()
+}
+
+fn heightfield(n: usize) -> TriangleTerrain {
+    let s = 0.1;
+    let mut v = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let (x, z) = (i as f32 * s, j as f32 * s);
+            v.push(Vec3::new(x, height(x, z), z));
+        }
+    }
+    let id = |i: usize, j: usize| (i * n + j) as u32;
+    let mut t = Vec::with_capacity((n - 1) * (n - 1) * 2);
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+            t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+        }
+    }
+    TriangleTerrain::new(v, t).unwrap()
+}
+
+/// One character walking along +Z from `start`, `offset` seconds into its cycle.
+struct Walker {
+    ik: FootIk,
+    start: Vec3,
+    offset: f32,
+}
+
+fn frame_input<'a>(clips: &'a [&'a Clip], times: &'a [f32; 1], legs: &'a [LegPose; 2], root: Vec3, dt: f32) -> FrameInput<'a> {
+    FrameInput {
+        dt,
+        root_position: root,
+        root_rotation: Quat::IDENTITY,
+        root_velocity: Vec3::Z * SPEED,
+        yaw_rate: 0.0,
+        clips,
+        weights: &[1.0],
+        times: ClipTimes::PerClip(times),
+        legs,
+        run_weight: 0.0,
+        moving: true,
+    }
+}
+
+fn pose(clip: &Clip, t: f32) -> [LegPose; 2] {
+    [0, 1].map(|f| {
+        let ankle = clip.ankle_root_space(f, t);
+        let x = ankle.x;
+        LegPose { hip: Vec3::new(x, 0.88, 0.0), knee: Vec3::new(x, 0.48, 0.05), ankle, toe: clip.toe_root_space(f, t) }
+    })
+}
+
+/// Steps a walker to time `t` (seconds since its start), one 60 Hz frame.
+fn step(w: &mut Walker, clip: &Clip, terrain: &TriangleTerrain, config: &PredictConfig, t: f32, dt: f32) {
+    let clip_t = (t + w.offset) % CYCLE;
+    let times = [clip_t];
+    let legs = pose(clip, clip_t);
+    let mut root = w.start + Vec3::Z * (SPEED * t);
+    root.y = height(root.x, root.z);
+    let clips = [clip];
+    let input = frame_input(&clips, &times, &legs, root, dt);
+    black_box(w.ik.update(&input, terrain, config).unwrap());
+}
+
+fn benches(c: &mut Criterion) {
+    let clip = walk();
+    let config = PredictConfig::default();
+    let dt = 1.0 / 60.0;
+    let terrain = heightfield(257);
+
+    // A walker stepped to the frame before the left foot's second lift-off (t = 1.1 s).
+    let mut w = Walker { ik: FootIk::new(2), start: Vec3::new(12.0, 0.0, 4.0), offset: 0.0 };
+    let lift_frame = (CYCLE / dt).ceil() as usize;
+    for k in 0..lift_frame {
+        step(&mut w, &clip, &terrain, &config, k as f32 * dt, if k == 0 { 0.0 } else { dt });
+    }
+    let lifts_before = w.ik.prediction_queries();
+    let t_lift = lift_frame as f32 * dt;
+    let mut probe = Walker { ik: w.ik.clone(), ..w };
+    step(&mut probe, &clip, &terrain, &config, t_lift, dt);
+    assert!(probe.ik.prediction_queries() > lifts_before, "the benchmarked frame must be a lift-off");
+
+    let mut g = c.benchmark_group("predict");
+    g.bench_function("lift_event", |b| {
+        b.iter_batched(
+            || Walker { ik: w.ik.clone(), ..w },
+            |mut x| step(&mut x, &clip, &terrain, &config, t_lift, dt),
+            BatchSize::SmallInput,
+        )
+    });
+    // Mid-swing, no lift-off: the same frame again changes nothing but the eased weights.
+    let mut mid = Walker { ik: probe.ik.clone(), ..w };
+    let t_mid = t_lift + 0.2;
+    step(&mut mid, &clip, &terrain, &config, t_mid, dt);
+    g.bench_function("frame", |b| b.iter(|| step(&mut mid, &clip, &terrain, &config, t_mid, dt)));
+    g.finish();
+
+    let mut g = c.benchmark_group("reactive");
+    let mut reactive = ReactiveFootIk::new(2);
+    let rc = ReactiveConfig::default();
+    let root = Vec3::new(12.0, height(12.0, 6.0), 6.0);
+    let ankles = [root + Vec3::new(0.1, 0.1, 0.2), root + Vec3::new(-0.1, 0.1, -0.2)];
+    g.bench_function("frame", |b| b.iter(|| black_box(reactive.update(dt, root.y, black_box(&ankles), &terrain, &rc).unwrap())));
+    g.finish();
+
+    // 10,000 walkers spread over a 1M-triangle terrain (72 m square), phases staggered.
+    let big = heightfield(725);
+    let mut crowd: Vec<Walker> = (0..10_000)
+        .map(|i| {
+            let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
+            Walker { ik: FootIk::new(2), start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4), offset: (i as f32 * 0.377) % CYCLE }
+        })
+        .collect();
+    let mut t = 0.0f32;
+    for w in &mut crowd {
+        step(w, &clip, &big, &config, 0.0, 0.0);
+    }
+    let mut g = c.benchmark_group("crowd");
+    g.sample_size(10);
+    g.bench_function("10k_60hz", |b| {
+        b.iter(|| {
+            t += dt;
+            // Walk 20 m, then start over (positions stay on the terrain).
+            if t > 14.0 {
+                t = dt;
+            }
+            for w in &mut crowd {
+                step(w, &clip, &big, &config, t, dt);
+            }
+        })
+    });
+    g.finish();
+    let queries: u64 = crowd.iter().map(|w| w.ik.prediction_queries()).sum();
+    let traces: u64 = crowd.iter().map(|w| w.ik.reactive_traces()).sum();
+    eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
+}
+
+criterion_group! {
+    name = predict;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(3));
+    targets = benches
+}
+criterion_main!(predict);
