@@ -20,6 +20,7 @@ OPTIONS:
     --fps LIST          frame rates, comma-separated (default: 30,60,144)
     --duration SECONDS  simulated time per run (default: what keeps the character on the path)
     --json PATH         also write every run as one JSON document
+    --markdown          print the table as Markdown (as in BENCHMARKS.md)
     --list              list the scenarios and exit
     -h, --help          this help
 ";
@@ -30,10 +31,11 @@ struct Args {
     duration: Option<f32>,
     json: Option<PathBuf>,
     list: bool,
+    markdown: bool,
 }
 
 fn parse() -> Result<Option<Args>, String> {
-    let mut a = Args { scenarios: Vec::new(), fps: vec![30, 60, 144], duration: None, json: None, list: false };
+    let mut a = Args { scenarios: Vec::new(), fps: vec![30, 60, 144], duration: None, json: None, list: false, markdown: false };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
         let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value (see --help)"));
@@ -52,6 +54,7 @@ fn parse() -> Result<Option<Args>, String> {
             }
             "--json" => a.json = Some(PathBuf::from(value("--json")?)),
             "--list" => a.list = true,
+            "--markdown" => a.markdown = true,
             other => return Err(format!("unknown argument `{other}` (see --help)")),
         }
     }
@@ -106,10 +109,15 @@ fn main() -> ExitCode {
     let character = Character::generated();
     let config = PredictConfig::default();
     let mut runs = Vec::new();
-    println!(
-        "{:<32} {:>4} {:<10} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7} {:>9} {:>8} {:>8} {:>5}",
-        "scenario", "fps", "mode", "pen_max", "pen>5%", "coll", "clear_cm", "float_mm", "skate", "jerk_rms", "land_p95", "lead_ms", "reach"
-    );
+    if args.markdown {
+        println!("| scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |");
+        println!("|{}", "---|".repeat(14));
+    } else {
+        println!(
+            "{:<32} {:>4} {:<10} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7} {:>9} {:>8} {:>8} {:>5}",
+            "scenario", "fps", "mode", "pen_max", "pen>5%", "coll", "clear_cm", "float_mm", "skate", "jerk_rms", "land_p95", "lead_ms", "reach"
+        );
+    }
     for (i, (scene, schedule)) in chosen.iter().enumerate() {
         eprintln!("[{}/{}] {}", i + 1, chosen.len(), scene.name);
         let terrain = match scene.terrain() {
@@ -129,7 +137,11 @@ fn main() -> ExitCode {
                     }
                 };
                 let m = measure(&run, &terrain, &config);
-                print_row(&scene.name, fps, mode, &m);
+                if args.markdown {
+                    print_markdown_row(&scene.name, fps, mode, &m, run.prediction_queries + run.reactive_traces);
+                } else {
+                    print_row(&scene.name, fps, mode, &m);
+                }
                 runs.push(serde_json::json!({
                     "scenario": scene.name,
                     "character": character.name,
@@ -184,6 +196,24 @@ fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
         m.pelvis_jerk_rms,
         opt(m.landing_error_cm_p95),
         opt(m.reaction_lead_ms),
+        m.over_reach_frames
+    );
+}
+
+fn print_markdown_row(name: &str, fps: u32, mode: Mode, m: &Metrics, queries: u64) {
+    let opt = |v: Option<f64>, d: usize| v.map_or_else(|| "–".to_string(), |x| format!("{x:.d$}"));
+    println!(
+        "| {name} | {fps} | {} | {:.1} | {:.2} | {} | {:.2} | {:.1} | {:.3} | {:.1} | {} | {} | {} | {queries} |",
+        mode.name(),
+        m.penetration_max_mm,
+        m.penetration_frames_over_5mm_pct,
+        m.swing_collision_frames,
+        m.min_swing_clearance_cm,
+        m.stance_float_max_mm,
+        m.skating_ratio,
+        m.pelvis_jerk_rms,
+        opt(m.landing_error_cm_p95, 2),
+        opt(m.reaction_lead_ms, 0),
         m.over_reach_frames
     );
 }

@@ -29,6 +29,10 @@ fn rest_foot<T: Terrain + ?Sized>(
     half: Vec3,
     config: &PredictConfig,
 ) -> (f32, Vec3) {
+    // Resting on a level face: the foot stays level on it, nothing to sample.
+    if contact_normal.y > 0.9999 {
+        return (sole, Vec3::Y);
+    }
     let a = query.ankle_world;
     let fwd = glam::Vec2::new(crate::math::sin(query.yaw), crate::math::cos(query.yaw));
     let fwd = Vec3::new(fwd.x, 0.0, fwd.y);
