@@ -36,4 +36,7 @@ step "benchmarks compile"
 cargo bench --workspace --no-run
 
 step "tests"
-cargo test --workspace
+cargo test --workspace --exclude predict-tests
+# The end-to-end suites last (without doc tests: that crate has none), so the closing summary
+# lines are theirs.
+cargo test -p predict-tests --tests

@@ -48,8 +48,18 @@ fn foot_ik_update_never_allocates() {
     let frames: Vec<(Vec3, [f32; 2], [LegPose; 2])> = (0..600)
         .map(|k| {
             let t = k as f32 / 60.0;
-            let times = [t % c.walk.length(), (t / c.walk.length()).fract() * c.run.length()];
-            let legs = [0, 1].map(|s| gait::leg_pose(&c.rig, s, c.walk.ankle_root_space(s, times[0]), c.walk.toe_root_space(s, times[0])));
+            let times = [
+                t % c.walk.length(),
+                (t / c.walk.length()).fract() * c.run.length(),
+            ];
+            let legs = [0, 1].map(|s| {
+                gait::leg_pose(
+                    &c.rig,
+                    s,
+                    c.walk.ankle_root_space(s, times[0]),
+                    c.walk.toe_root_space(s, times[0]),
+                )
+            });
             (Vec3::new(0.0, 0.0, 1.4 * t), times, legs)
         })
         .collect();
@@ -70,10 +80,18 @@ fn foot_ik_update_never_allocates() {
             moving: true,
         };
         let out = ik.update(&input, &terrain, &config).unwrap();
-        lifts += out.debug[..2].iter().filter(|d| d.in_swing && d.swing_progress == 0.0).count();
+        lifts += out.debug[..2]
+            .iter()
+            .filter(|d| d.in_swing && d.swing_progress == 0.0)
+            .count();
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(lifts >= 10, "the walk should lift feet: {lifts}");
     assert!(ik.prediction_queries() > 10);
-    assert_eq!(after - before, 0, "FootIk::update allocated {} times over 600 frames", after - before);
+    assert_eq!(
+        after - before,
+        0,
+        "FootIk::update allocated {} times over 600 frames",
+        after - before
+    );
 }

@@ -12,7 +12,13 @@ use predict_eval::gait;
 use predict_eval::scenes;
 use predict_eval::sim::{Character, Mode, Schedule, simulate};
 
-fn walk_frames(terrain: &TriangleTerrain, fps: u32, seconds: f32, config: &PredictConfig, mut each: impl FnMut(usize, &predict_core::predict::FrameOutput)) {
+fn walk_frames(
+    terrain: &TriangleTerrain,
+    fps: u32,
+    seconds: f32,
+    config: &PredictConfig,
+    mut each: impl FnMut(usize, &predict_core::predict::FrameOutput),
+) {
     let c = Character::generated();
     let clips = [&c.walk];
     let mut ik = FootIk::new(2);
@@ -20,7 +26,14 @@ fn walk_frames(terrain: &TriangleTerrain, fps: u32, seconds: f32, config: &Predi
     for k in 0..n {
         let t = k as f32 / fps as f32;
         let times = [t % c.walk.length()];
-        let legs = [0, 1].map(|s| gait::leg_pose(&c.rig, s, c.walk.ankle_root_space(s, times[0]), c.walk.toe_root_space(s, times[0])));
+        let legs = [0, 1].map(|s| {
+            gait::leg_pose(
+                &c.rig,
+                s,
+                c.walk.ankle_root_space(s, times[0]),
+                c.walk.toe_root_space(s, times[0]),
+            )
+        });
         let input = FrameInput {
             dt: if k == 0 { 0.0 } else { 1.0 / fps as f32 },
             root_position: Vec3::new(0.0, 0.0, 1.4 * t),
@@ -44,10 +57,34 @@ fn flat_ground_prediction_agrees_with_reactive_within_1mm() {
     let terrain = scenes::flat().terrain().unwrap();
     let c = Character::generated();
     let config = PredictConfig::default();
-    let r = simulate(&terrain, &c, Schedule::Walk, Mode::Reactive, 60, 6.0, &config).unwrap();
-    let p = simulate(&terrain, &c, Schedule::Walk, Mode::Predictive, 60, 6.0, &config).unwrap();
+    let r = simulate(
+        &terrain,
+        &c,
+        Schedule::Walk,
+        Mode::Reactive,
+        60,
+        6.0,
+        &config,
+    )
+    .unwrap();
+    let p = simulate(
+        &terrain,
+        &c,
+        Schedule::Walk,
+        Mode::Predictive,
+        60,
+        6.0,
+        &config,
+    )
+    .unwrap();
     for (a, b) in r.frames.iter().zip(&p.frames) {
-        assert!((a.pelvis - b.pelvis).abs() < 1e-3, "pelvis at {}: {} vs {}", a.time, a.pelvis, b.pelvis);
+        assert!(
+            (a.pelvis - b.pelvis).abs() < 1e-3,
+            "pelvis at {}: {} vs {}",
+            a.time,
+            a.pelvis,
+            b.pelvis
+        );
         for side in 0..2 {
             let d = a.feet[side].ankle.distance(b.feet[side].ankle);
             assert!(d < 1e-3, "foot {side} at {}: {d} m apart", a.time);
@@ -55,7 +92,12 @@ fn flat_ground_prediction_agrees_with_reactive_within_1mm() {
     }
     // Prediction ran (it is not reactive in disguise) and made far fewer terrain queries.
     assert!(p.prediction_queries > 10);
-    assert!(p.prediction_queries * 5 < r.reactive_traces, "{} vs {}", p.prediction_queries, r.reactive_traces);
+    assert!(
+        p.prediction_queries * 5 < r.reactive_traces,
+        "{} vs {}",
+        p.prediction_queries,
+        r.reactive_traces
+    );
 }
 
 #[test]
@@ -72,10 +114,18 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
             let d = &out.debug[f];
             if d.in_swing && d.swing_progress == 0.0 {
                 if let (Some(plan), Some(hit)) = (d.plan, d.landing.hit) {
-                    if hit.status == HitStatus::Clear && hit.normal.y > 0.999 && (plan.end_tilt * Vec3::Y).y > 0.999 {
+                    if hit.status == HitStatus::Clear
+                        && hit.normal.y > 0.999
+                        && (plan.end_tilt * Vec3::Y).y > 0.999
+                    {
                         let sweep = d.landing.sweep.unwrap();
                         let sole = sweep.center.y - sweep.half_extents.y - hit.time_of_impact;
-                        assert!((plan.landing.y - (sole + config.foot_height_modify)).abs() < 1e-4, "{} vs {}", plan.landing.y, sole);
+                        assert!(
+                            (plan.landing.y - (sole + config.foot_height_modify)).abs() < 1e-4,
+                            "{} vs {}",
+                            plan.landing.y,
+                            sole
+                        );
                         checked += 1;
                     }
                 }
@@ -84,7 +134,10 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
             if prev_swing[f] && !d.in_swing {
                 if let Some(landing) = pending[f].take() {
                     let at = out.targets.feet()[f].ankle_world;
-                    assert!(at.distance(landing) < 1e-3, "foot {f} touched down at {at}, predicted {landing}");
+                    assert!(
+                        at.distance(landing) < 1e-3,
+                        "foot {f} touched down at {at}, predicted {landing}"
+                    );
                     arrivals += 1;
                 }
             }
@@ -118,7 +171,13 @@ fn landings_agree_at_30_60_and_144_hz() {
         let n = a[f].len().min(b[f].len()).min(c[f].len());
         assert!(n >= 5, "foot {f}: {n} landings");
         for i in 0..n {
-            assert!(a[f][i].distance(b[f][i]) < 5e-3 && b[f][i].distance(c[f][i]) < 5e-3, "foot {f} landing {i}: {} {} {}", a[f][i], b[f][i], c[f][i]);
+            assert!(
+                a[f][i].distance(b[f][i]) < 5e-3 && b[f][i].distance(c[f][i]) < 5e-3,
+                "foot {f} landing {i}: {} {} {}",
+                a[f][i],
+                b[f][i],
+                c[f][i]
+            );
         }
     }
 }
@@ -149,7 +208,10 @@ fn rejections_never_jump() {
         let mut prev_pelvis = 0.0f32;
         let mut rejections = 0;
         walk_frames(&terrain, 60, 6.0, &config, |k, out| {
-            rejections += out.debug[..2].iter().filter(|d| d.in_swing && d.swing_progress == 0.0 && d.rejection.is_some()).count();
+            rejections += out.debug[..2]
+                .iter()
+                .filter(|d| d.in_swing && d.swing_progress == 0.0 && d.rejection.is_some())
+                .count();
             let offs = [0, 1].map(|f| out.targets.feet()[f].offset_world);
             if let Some(p) = prev {
                 for f in 0..2 {
@@ -157,15 +219,24 @@ fn rejections_never_jump() {
                     // feet_interp_speed of the gap between the two.
                     let bound = 2.5 * 30.0 * dt + 2.5 * config.feet_interp_speed * dt;
                     let step = offs[f].distance(p[f]);
-                    assert!(step <= bound, "{name}: foot {f} offset jumped {step} m at frame {k}");
+                    assert!(
+                        step <= bound,
+                        "{name}: foot {f} offset jumped {step} m at frame {k}"
+                    );
                 }
                 let pj = (out.targets.pelvis_offset.y - prev_pelvis).abs();
-                assert!(pj <= 2.5 * 15.0 * dt + 2.5 * config.feet_interp_speed * dt, "{name}: pelvis jumped {pj} at {k}");
+                assert!(
+                    pj <= 2.5 * 15.0 * dt + 2.5 * config.feet_interp_speed * dt,
+                    "{name}: pelvis jumped {pj} at {k}"
+                );
             }
             prev = Some(offs);
             prev_pelvis = out.targets.pelvis_offset.y;
         });
-        assert!(rejections > 0, "{name}: the scene should reject a prediction");
+        assert!(
+            rejections > 0,
+            "{name}: the scene should reject a prediction"
+        );
     }
 }
 
@@ -184,7 +255,10 @@ fn rejection_reasons_name_the_obstacle() {
         }
     });
     assert!(
-        seen.iter().any(|r| matches!(r, Rejection::TransitionTooHigh { .. } | Rejection::LandingTooHigh { .. })),
+        seen.iter().any(|r| matches!(
+            r,
+            Rejection::TransitionTooHigh { .. } | Rejection::LandingTooHigh { .. }
+        )),
         "{seen:?}"
     );
 }
@@ -198,7 +272,15 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
     let mut feet = Vec::new();
     let mut swings = Vec::new();
     // Feet: 0 front-left, 1 front-right, 2 hind-left, 3 hind-right; diagonals 0+3 and 1+2.
-    for (f, (x, z, lift)) in [(0.15, 0.5, 0.0), (-0.15, 0.5, 0.4), (0.15, -0.5, 0.4), (-0.15, -0.5, 0.0)].into_iter().enumerate() {
+    for (f, (x, z, lift)) in [
+        (0.15, 0.5, 0.0),
+        (-0.15, 0.5, 0.4),
+        (0.15, -0.5, 0.4),
+        (-0.15, -0.5, 0.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let _ = f;
         let mut ankle = Vec::new();
         let mut toe = Vec::new();
@@ -208,7 +290,10 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
             let half = speed * length * 0.25;
             let (along, h) = if s < 0.5 {
                 let u = s * 2.0;
-                (-half + 2.0 * half * u, 0.08 * (u * core::f32::consts::PI).sin())
+                (
+                    -half + 2.0 * half * u,
+                    0.08 * (u * core::f32::consts::PI).sin(),
+                )
             } else {
                 (half - 2.0 * half * (s - 0.5) * 2.0, 0.0)
             };
@@ -216,7 +301,10 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
             ankle.push(Key::linear(t, p));
             toe.push(Key::linear(t, p + Vec3::new(0.0, -0.04, 0.06)));
         }
-        feet.push(FootCurves { ankle_root_space: Vec3Curve::new(ankle).unwrap(), toe_root_space: Vec3Curve::new(toe).unwrap() });
+        feet.push(FootCurves {
+            ankle_root_space: Vec3Curve::new(ankle).unwrap(),
+            toe_root_space: Vec3Curve::new(toe).unwrap(),
+        });
         swings.push(vec![FootSwing::new(lift, length * 0.5)]);
     }
     let clip = Clip {
@@ -230,7 +318,9 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         root_velocity: Vec3::Z * speed,
     };
     let terrain = scenes::bumps(5, 0.6, 2).terrain().unwrap();
-    let config = PredictConfig::default().with_foot_height_modify(0.06).with_foot_box_trace_half_size(Vec3::new(0.03, 0.05, 0.04));
+    let config = PredictConfig::default()
+        .with_foot_height_modify(0.06)
+        .with_foot_box_trace_half_size(Vec3::new(0.03, 0.05, 0.04));
     let clips = [&clip];
     let mut ik = FootIk::new(4);
     let mut plans = [0; 4];
@@ -240,7 +330,12 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         let legs: Vec<LegPose> = (0..4)
             .map(|f| {
                 let a = clip.ankle_root_space(f, times[0]);
-                LegPose { hip: Vec3::new(a.x, 0.5, clip.feet[f].ankle_root_space.keys()[0].value.z), knee: a + Vec3::Y * 0.2, ankle: a, toe: clip.toe_root_space(f, times[0]) }
+                LegPose {
+                    hip: Vec3::new(a.x, 0.5, clip.feet[f].ankle_root_space.keys()[0].value.z),
+                    knee: a + Vec3::Y * 0.2,
+                    ankle: a,
+                    toe: clip.toe_root_space(f, times[0]),
+                }
             })
             .collect();
         let input = FrameInput {

@@ -15,7 +15,16 @@ fn both(scene: &Scene) -> (Metrics, Metrics) {
     let c = Character::generated();
     let config = PredictConfig::default();
     let run = |mode| {
-        let r = simulate(&terrain, &c, Schedule::Walk, mode, 60, Schedule::Walk.duration(), &config).unwrap();
+        let r = simulate(
+            &terrain,
+            &c,
+            Schedule::Walk,
+            mode,
+            60,
+            Schedule::Walk.duration(),
+            &config,
+        )
+        .unwrap();
         measure(&r, &terrain, &config)
     };
     (run(Mode::Reactive), run(Mode::Predictive))
@@ -24,19 +33,38 @@ fn both(scene: &Scene) -> (Metrics, Metrics) {
 fn check_obstacle(scene: &Scene, jerk: bool) {
     let (r, p) = both(scene);
     let name = &scene.name;
-    assert!(r.swing_collision_frames > 0 || r.penetration_max_mm > 5.0, "{name}: reactive should struggle here: {r:?}");
-    assert_eq!(p.swing_collision_frames, 0, "{name}: predictive swing collisions: {p:?}");
-    assert!(p.penetration_max_mm <= 5.0, "{name}: predictive penetration {} mm", p.penetration_max_mm);
+    assert!(
+        r.swing_collision_frames > 0 || r.penetration_max_mm > 5.0,
+        "{name}: reactive should struggle here: {r:?}"
+    );
+    assert_eq!(
+        p.swing_collision_frames, 0,
+        "{name}: predictive swing collisions: {p:?}"
+    );
+    assert!(
+        p.penetration_max_mm <= 5.0,
+        "{name}: predictive penetration {} mm",
+        p.penetration_max_mm
+    );
     let landing = p.landing_error_cm_p95.expect("predictions were made");
     assert!(landing <= 1.0, "{name}: landing error p95 {landing} cm");
     if jerk {
-        assert!(p.pelvis_jerk_rms * 5.0 <= r.pelvis_jerk_rms, "{name}: pelvis jerk {} vs reactive {}", p.pelvis_jerk_rms, r.pelvis_jerk_rms);
+        assert!(
+            p.pelvis_jerk_rms * 5.0 <= r.pelvis_jerk_rms,
+            "{name}: pelvis jerk {} vs reactive {}",
+            p.pelvis_jerk_rms,
+            r.pelvis_jerk_rms
+        );
     }
 }
 
 #[test]
 fn stairs_predictive_clears_every_step() {
-    for scene in [scenes::stairs(15, true), scenes::stairs(15, false), scenes::stairs(18, false)] {
+    for scene in [
+        scenes::stairs(15, true),
+        scenes::stairs(15, false),
+        scenes::stairs(18, false),
+    ] {
         check_obstacle(&scene, true);
     }
 }
@@ -57,9 +85,21 @@ fn bumps_predictive_is_clean_and_steady() {
         let (r, p) = both(&scene);
         let name = &scene.name;
         assert_eq!(p.swing_collision_frames, 0, "{name}: {p:?}");
-        assert!(p.penetration_max_mm <= 5.0, "{name}: predictive penetration {} mm", p.penetration_max_mm);
-        assert!(r.penetration_max_mm > 5.0, "{name}: reactive should penetrate: {r:?}");
-        assert!(p.pelvis_jerk_rms * 5.0 <= r.pelvis_jerk_rms, "{name}: jerk {} vs {}", p.pelvis_jerk_rms, r.pelvis_jerk_rms);
+        assert!(
+            p.penetration_max_mm <= 5.0,
+            "{name}: predictive penetration {} mm",
+            p.penetration_max_mm
+        );
+        assert!(
+            r.penetration_max_mm > 5.0,
+            "{name}: reactive should penetrate: {r:?}"
+        );
+        assert!(
+            p.pelvis_jerk_rms * 5.0 <= r.pelvis_jerk_rms,
+            "{name}: jerk {} vs {}",
+            p.pelvis_jerk_rms,
+            r.pelvis_jerk_rms
+        );
         assert!(p.landing_error_cm_p95.unwrap() <= 1.0, "{name}: {p:?}");
     }
 }

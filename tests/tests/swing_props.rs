@@ -27,28 +27,56 @@ fn blocks(list: &[(f32, f32, f32)]) -> Scene {
     for w in profile.windows(2) {
         let ((z0, y0), (z1, y1)) = (w[0], w[1]);
         let b = vertices.len() as u32;
-        vertices.extend([Vec3::new(-1.5, y0, z0), Vec3::new(1.5, y0, z0), Vec3::new(1.5, y1, z1), Vec3::new(-1.5, y1, z1)]);
+        vertices.extend([
+            Vec3::new(-1.5, y0, z0),
+            Vec3::new(1.5, y0, z0),
+            Vec3::new(1.5, y1, z1),
+            Vec3::new(-1.5, y1, z1),
+        ]);
         let want = Vec3::new(0.0, z1 - z0, -(y1 - y0));
         for t in [[b, b + 1, b + 2], [b, b + 2, b + 3]] {
             let [p, q, r] = t.map(|i| vertices[i as usize]);
-            triangles.push(if (q - p).cross(r - p).dot(want) >= 0.0 { t } else { [t[0], t[2], t[1]] });
+            triangles.push(if (q - p).cross(r - p).dot(want) >= 0.0 {
+                t
+            } else {
+                [t[0], t[2], t[1]]
+            });
         }
     }
-    Scene { name: "blocks".into(), vertices, triangles }
+    Scene {
+        name: "blocks".into(),
+        vertices,
+        triangles,
+    }
 }
 
 /// Vertical gap of a (tilted) foot box to the terrain: negative when it penetrates.
-fn gap(terrain: &BruteForceTerrain, ankle: Vec3, toe: Vec3, tilt: Quat, config: &PredictConfig) -> Option<f32> {
+fn gap(
+    terrain: &BruteForceTerrain,
+    ankle: Vec3,
+    toe: Vec3,
+    tilt: Quat,
+    config: &PredictConfig,
+) -> Option<f32> {
     let half = foot_box_half_extents(config);
     let rotation = tilt * Quat::from_rotation_y(foot_yaw(ankle, toe, 0.0));
     let reach = Vec3::new(toe.x - ankle.x, 0.0, toe.z - ankle.z).length() * 0.5;
     let centre = ankle + rotation * Vec3::new(0.0, half.y - config.foot_height_modify, reach);
-    let sweep = BoxSweep { center: centre + Vec3::Y, half_extents: half, rotation, direction: Vec3::NEG_Y, max_distance: 3.0 };
-    terrain.sweep_box(&sweep).unwrap().and_then(|h| match h.status {
-        HitStatus::Clear => Some(h.time_of_impact - 1.0),
-        HitStatus::StartInside => Some(-1.0),
-        HitStatus::BackFace => None,
-    })
+    let sweep = BoxSweep {
+        center: centre + Vec3::Y,
+        half_extents: half,
+        rotation,
+        direction: Vec3::NEG_Y,
+        max_distance: 3.0,
+    };
+    terrain
+        .sweep_box(&sweep)
+        .unwrap()
+        .and_then(|h| match h.status {
+            HitStatus::Clear => Some(h.time_of_impact - 1.0),
+            HitStatus::StartInside => Some(-1.0),
+            HitStatus::BackFace => None,
+        })
 }
 
 proptest! {

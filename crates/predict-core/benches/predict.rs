@@ -32,7 +32,10 @@ fn walk() -> Clip {
                 let s = (t / CYCLE - lift).rem_euclid(1.0);
                 let (along, h) = if s < 0.5 {
                     let u = s * 2.0;
-                    (-half + 2.0 * half * u, 0.1 * (u * core::f32::consts::PI).sin())
+                    (
+                        -half + 2.0 * half * u,
+                        0.1 * (u * core::f32::consts::PI).sin(),
+                    )
                 } else {
                     (half - 4.0 * half * (s - 0.5), 0.0)
                 };
@@ -40,7 +43,10 @@ fn walk() -> Clip {
                 ankle.push(Key::linear(t, p));
                 toe.push(Key::linear(t, p + Vec3::new(0.0, -0.08, 0.13)));
             }
-            FootCurves { ankle_root_space: Vec3Curve::new(ankle).unwrap(), toe_root_space: Vec3Curve::new(toe).unwrap() }
+            FootCurves {
+                ankle_root_space: Vec3Curve::new(ankle).unwrap(),
+                toe_root_space: Vec3Curve::new(toe).unwrap(),
+            }
         })
         .collect();
     Clip {
@@ -56,7 +62,9 @@ fn walk() -> Clip {
 }
 
 fn height(x: f32, z: f32) -> f32 {
-    0.6 * (x * 0.25).sin() * (z * 0.2).cos() + ((x + z) * 0.6).floor() * 0.05 % 0.3 + 0.03 * (x * 7.0).sin() * (z * 5.0).sin()
+    0.6 * (x * 0.25).sin() * (z * 0.2).cos()
+        + ((x + z) * 0.6).floor() * 0.05 % 0.3
+        + 0.03 * (x * 7.0).sin() * (z * 5.0).sin()
 }
 
 fn heightfield(n: usize) -> TriangleTerrain {
@@ -86,7 +94,13 @@ struct Walker {
     offset: f32,
 }
 
-fn frame_input<'a>(clips: &'a [&'a Clip], times: &'a [f32; 1], legs: &'a [LegPose; 2], root: Vec3, dt: f32) -> FrameInput<'a> {
+fn frame_input<'a>(
+    clips: &'a [&'a Clip],
+    times: &'a [f32; 1],
+    legs: &'a [LegPose; 2],
+    root: Vec3,
+    dt: f32,
+) -> FrameInput<'a> {
     FrameInput {
         dt,
         root_position: root,
@@ -106,12 +120,24 @@ fn pose(clip: &Clip, t: f32) -> [LegPose; 2] {
     [0, 1].map(|f| {
         let ankle = clip.ankle_root_space(f, t);
         let x = ankle.x;
-        LegPose { hip: Vec3::new(x, 0.88, 0.0), knee: Vec3::new(x, 0.48, 0.05), ankle, toe: clip.toe_root_space(f, t) }
+        LegPose {
+            hip: Vec3::new(x, 0.88, 0.0),
+            knee: Vec3::new(x, 0.48, 0.05),
+            ankle,
+            toe: clip.toe_root_space(f, t),
+        }
     })
 }
 
 /// Steps a walker to time `t` (seconds since its start), one 60 Hz frame.
-fn step(w: &mut Walker, clip: &Clip, terrain: &TriangleTerrain, config: &PredictConfig, t: f32, dt: f32) {
+fn step(
+    w: &mut Walker,
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    t: f32,
+    dt: f32,
+) {
     let clip_t = (t + w.offset) % CYCLE;
     let times = [clip_t];
     let legs = pose(clip, clip_t);
@@ -129,38 +155,74 @@ fn benches(c: &mut Criterion) {
     let terrain = heightfield(257);
 
     // A walker stepped to the frame before the left foot's second lift-off (t = 1.1 s).
-    let mut w = Walker { ik: FootIk::new(2), start: Vec3::new(12.0, 0.0, 4.0), offset: 0.0 };
+    let mut w = Walker {
+        ik: FootIk::new(2),
+        start: Vec3::new(12.0, 0.0, 4.0),
+        offset: 0.0,
+    };
     let lift_frame = (CYCLE / dt).ceil() as usize;
     for k in 0..lift_frame {
-        step(&mut w, &clip, &terrain, &config, k as f32 * dt, if k == 0 { 0.0 } else { dt });
+        step(
+            &mut w,
+            &clip,
+            &terrain,
+            &config,
+            k as f32 * dt,
+            if k == 0 { 0.0 } else { dt },
+        );
     }
     let lifts_before = w.ik.prediction_queries();
     let t_lift = lift_frame as f32 * dt;
-    let mut probe = Walker { ik: w.ik.clone(), ..w };
+    let mut probe = Walker {
+        ik: w.ik.clone(),
+        ..w
+    };
     step(&mut probe, &clip, &terrain, &config, t_lift, dt);
-    assert!(probe.ik.prediction_queries() > lifts_before, "the benchmarked frame must be a lift-off");
+    assert!(
+        probe.ik.prediction_queries() > lifts_before,
+        "the benchmarked frame must be a lift-off"
+    );
 
     let mut g = c.benchmark_group("predict");
     g.bench_function("lift_event", |b| {
         b.iter_batched(
-            || Walker { ik: w.ik.clone(), ..w },
+            || Walker {
+                ik: w.ik.clone(),
+                ..w
+            },
             |mut x| step(&mut x, &clip, &terrain, &config, t_lift, dt),
             BatchSize::SmallInput,
         )
     });
     // Mid-swing, no lift-off: the same frame again changes nothing but the eased weights.
-    let mut mid = Walker { ik: probe.ik.clone(), ..w };
+    let mut mid = Walker {
+        ik: probe.ik.clone(),
+        ..w
+    };
     let t_mid = t_lift + 0.2;
     step(&mut mid, &clip, &terrain, &config, t_mid, dt);
-    g.bench_function("frame", |b| b.iter(|| step(&mut mid, &clip, &terrain, &config, t_mid, dt)));
+    g.bench_function("frame", |b| {
+        b.iter(|| step(&mut mid, &clip, &terrain, &config, t_mid, dt))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("reactive");
     let mut reactive = ReactiveFootIk::new(2);
     let rc = ReactiveConfig::default();
     let root = Vec3::new(12.0, height(12.0, 6.0), 6.0);
-    let ankles = [root + Vec3::new(0.1, 0.1, 0.2), root + Vec3::new(-0.1, 0.1, -0.2)];
-    g.bench_function("frame", |b| b.iter(|| black_box(reactive.update(dt, root.y, black_box(&ankles), &terrain, &rc).unwrap())));
+    let ankles = [
+        root + Vec3::new(0.1, 0.1, 0.2),
+        root + Vec3::new(-0.1, 0.1, -0.2),
+    ];
+    g.bench_function("frame", |b| {
+        b.iter(|| {
+            black_box(
+                reactive
+                    .update(dt, root.y, black_box(&ankles), &terrain, &rc)
+                    .unwrap(),
+            )
+        })
+    });
     g.finish();
 
     // 10,000 walkers spread over a 1M-triangle terrain (72 m square), phases staggered.
@@ -168,7 +230,11 @@ fn benches(c: &mut Criterion) {
     let mut crowd: Vec<Walker> = (0..10_000)
         .map(|i| {
             let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
-            Walker { ik: FootIk::new(2), start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4), offset: (i as f32 * 0.377) % CYCLE }
+            Walker {
+                ik: FootIk::new(2),
+                start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
+                offset: (i as f32 * 0.377) % CYCLE,
+            }
         })
         .collect();
     let mut t = 0.0f32;
@@ -197,7 +263,7 @@ fn benches(c: &mut Criterion) {
 
 criterion_group! {
     name = predict;
-    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(3));
+    config = Criterion::default().warm_up_time(core::time::Duration::from_millis(500)).measurement_time(core::time::Duration::from_secs(3));
     targets = benches
 }
 criterion_main!(predict);

@@ -20,7 +20,12 @@ pub struct FootTarget {
 
 impl Default for FootTarget {
     fn default() -> Self {
-        Self { ankle_world: Vec3::ZERO, offset_world: Vec3::ZERO, tilt: Quat::IDENTITY, alpha: 1.0 }
+        Self {
+            ankle_world: Vec3::ZERO,
+            offset_world: Vec3::ZERO,
+            tilt: Quat::IDENTITY,
+            alpha: 1.0,
+        }
     }
 }
 
@@ -37,7 +42,11 @@ impl IkTargets {
     /// Targets for `count` feet (at most [`MAX_FEET`]), all at their defaults.
     #[must_use]
     pub fn new(count: usize) -> Self {
-        Self { feet: [FootTarget::default(); MAX_FEET], count: count.min(MAX_FEET), pelvis_offset: Vec3::ZERO }
+        Self {
+            feet: [FootTarget::default(); MAX_FEET],
+            count: count.min(MAX_FEET),
+            pelvis_offset: Vec3::ZERO,
+        }
     }
 
     /// The feet's targets.

@@ -66,9 +66,19 @@ pub struct GaitParams {
 
 impl GaitParams {
     /// A walk: 1.4 m/s, 1.1 s cycle, 10 cm foot lift.
-    pub const WALK: Self = Self { gait: Gait::Walk, speed: 1.4, cycle: 1.1, step_height: 0.1 };
+    pub const WALK: Self = Self {
+        gait: Gait::Walk,
+        speed: 1.4,
+        cycle: 1.1,
+        step_height: 0.1,
+    };
     /// A run: 3.5 m/s, 0.56 s cycle, 14 cm foot lift.
-    pub const RUN: Self = Self { gait: Gait::Run, speed: 3.5, cycle: 0.56, step_height: 0.14 };
+    pub const RUN: Self = Self {
+        gait: Gait::Run,
+        speed: 3.5,
+        cycle: 0.56,
+        step_height: 0.14,
+    };
 }
 
 /// Quintic smootherstep on `[0, 1]`.
@@ -95,7 +105,11 @@ pub fn travel(direction: Direction) -> (Vec3, bool) {
 /// clip time `t`, and the foot's facing; the ankle is `ankle_height` above it.
 fn sole_at(rig: &Rig, p: &GaitParams, direction: Direction, side: usize, t: f32) -> Vec3 {
     let (dir, _) = travel(direction);
-    let lift = if side == 0 { LEFT_LIFT_FRACTION } else { LEFT_LIFT_FRACTION + 0.5 };
+    let lift = if side == 0 {
+        LEFT_LIFT_FRACTION
+    } else {
+        LEFT_LIFT_FRACTION + 0.5
+    };
     // Cycle phase from this foot's lift-off: swing on [0, 0.5), stance on [0.5, 1).
     let s = (t / p.cycle - lift).rem_euclid(1.0);
     let half_stride = p.speed * p.cycle * 0.25; // the root travels speed·cycle/2 during a stance
@@ -110,7 +124,11 @@ fn sole_at(rig: &Rig, p: &GaitParams, direction: Direction, side: usize, t: f32)
         let u = (s - 0.5) * 2.0;
         (half_stride - 2.0 * half_stride * u, 0.0)
     };
-    let side_x = if side == 0 { rig.hip_half_width } else { -rig.hip_half_width };
+    let side_x = if side == 0 {
+        rig.hip_half_width
+    } else {
+        -rig.hip_half_width
+    };
     Vec3::new(side_x, height, 0.0) + dir * along
 }
 
@@ -128,14 +146,19 @@ pub fn make_clip(rig: &Rig, p: &GaitParams, direction: Direction) -> Clip {
             let t = p.cycle * k as f32 / frames as f32;
             let sole = sole_at(rig, p, direction, side, t);
             ankle.push(Key::linear(t, sole + Vec3::Y * rig.ankle_height));
-            toe.push(Key::linear(t, sole + facing * rig.toe_length + Vec3::Y * rig.toe_height));
+            toe.push(Key::linear(
+                t,
+                sole + facing * rig.toe_length + Vec3::Y * rig.toe_height,
+            ));
         }
         feet.push(FootCurves {
             ankle_root_space: Vec3Curve::new(ankle).expect("sorted finite keys"),
             toe_root_space: Vec3Curve::new(toe).expect("sorted finite keys"),
         });
     }
-    let phases = PhasePlacement::biped(LEFT_LIFT_FRACTION).place(p.cycle, &[]).expect("valid placement");
+    let phases = PhasePlacement::biped(LEFT_LIFT_FRACTION)
+        .place(p.cycle, &[])
+        .expect("valid placement");
     Clip {
         schema_version: CLIP_SCHEMA_VERSION,
         name: format!("{}_{}", p.gait.name(), direction.suffix()),
@@ -151,7 +174,10 @@ pub fn make_clip(rig: &Rig, p: &GaitParams, direction: Direction) -> Clip {
 /// The six directional clips of a gait, in [`Direction::ALL`] order.
 #[must_use]
 pub fn make_gait(rig: &Rig, p: &GaitParams) -> Vec<Clip> {
-    Direction::ALL.iter().map(|&d| make_clip(rig, p, d)).collect()
+    Direction::ALL
+        .iter()
+        .map(|&d| make_clip(rig, p, d))
+        .collect()
 }
 
 /// A standing clip: both feet planted, no swings.
@@ -160,12 +186,24 @@ pub fn make_idle(rig: &Rig) -> Clip {
     let length = 2.0;
     let feet = (0..2)
         .map(|side| {
-            let x = if side == 0 { rig.hip_half_width } else { -rig.hip_half_width };
+            let x = if side == 0 {
+                rig.hip_half_width
+            } else {
+                -rig.hip_half_width
+            };
             let ankle = Vec3::new(x, rig.ankle_height, 0.0);
             let toe = Vec3::new(x, rig.toe_height, rig.toe_length);
             FootCurves {
-                ankle_root_space: Vec3Curve::new(vec![Key::linear(0.0, ankle), Key::linear(length, ankle)]).expect("valid"),
-                toe_root_space: Vec3Curve::new(vec![Key::linear(0.0, toe), Key::linear(length, toe)]).expect("valid"),
+                ankle_root_space: Vec3Curve::new(vec![
+                    Key::linear(0.0, ankle),
+                    Key::linear(length, ankle),
+                ])
+                .expect("valid"),
+                toe_root_space: Vec3Curve::new(vec![
+                    Key::linear(0.0, toe),
+                    Key::linear(length, toe),
+                ])
+                .expect("valid"),
             }
         })
         .collect();
@@ -174,7 +212,8 @@ pub fn make_idle(rig: &Rig) -> Clip {
         name: "Idle".into(),
         gait: Gait::Idle,
         direction: Direction::F,
-        phases: predict_core::phase::PhaseCurves::new(length, true, vec![vec![], vec![]]).expect("valid"),
+        phases: predict_core::phase::PhaseCurves::new(length, true, vec![vec![], vec![]])
+            .expect("valid"),
         feet,
         sync_markers: Vec::new(),
         root_velocity: Vec3::ZERO,
@@ -185,12 +224,25 @@ pub fn make_idle(rig: &Rig) -> Clip {
 /// rig's hip height, the knee from two-bone IK bending forward (the ankle kept within reach).
 #[must_use]
 pub fn leg_pose(rig: &Rig, side: usize, ankle: Vec3, toe: Vec3) -> LegPose {
-    let x = if side == 0 { rig.hip_half_width } else { -rig.hip_half_width };
+    let x = if side == 0 {
+        rig.hip_half_width
+    } else {
+        -rig.hip_half_width
+    };
     let hip = Vec3::new(x, rig.hip_height, 0.0);
     // Any knee with the right bone lengths seeds the solver; it bends toward +Z.
-    let seed = TwoBone { hip, knee: hip + Vec3::new(0.0, -rig.thigh, 0.0), ankle: hip + Vec3::new(0.0, -rig.thigh - rig.shin, 0.0) };
+    let seed = TwoBone {
+        hip,
+        knee: hip + Vec3::new(0.0, -rig.thigh, 0.0),
+        ankle: hip + Vec3::new(0.0, -rig.thigh - rig.shin, 0.0),
+    };
     let solved = solve_two_bone(&seed, ankle, Vec3::Z, 0.999);
-    LegPose { hip, knee: solved.knee, ankle: solved.ankle, toe: toe + (solved.ankle - ankle) }
+    LegPose {
+        hip,
+        knee: solved.knee,
+        ankle: solved.ankle,
+        toe: toe + (solved.ankle - ankle),
+    }
 }
 
 #[cfg(test)]

@@ -35,22 +35,45 @@ struct Args {
 }
 
 fn parse() -> Result<Option<Args>, String> {
-    let mut a = Args { scenarios: Vec::new(), fps: vec![30, 60, 144], duration: None, json: None, list: false, markdown: false };
+    let mut a = Args {
+        scenarios: Vec::new(),
+        fps: vec![30, 60, 144],
+        duration: None,
+        json: None,
+        list: false,
+        markdown: false,
+    };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
-        let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value (see --help)"));
+        let mut value = |name: &str| {
+            it.next()
+                .ok_or_else(|| format!("{name} needs a value (see --help)"))
+        };
         match arg.as_str() {
             "-h" | "--help" => return Ok(None),
             "--scenario" => a.scenarios.push(value("--scenario")?),
             "--fps" => {
                 a.fps = value("--fps")?
                     .split(',')
-                    .map(|s| s.trim().parse::<u32>().ok().filter(|&f| f > 0).ok_or_else(|| format!("--fps: `{s}` is not a positive integer")))
+                    .map(|s| {
+                        s.trim()
+                            .parse::<u32>()
+                            .ok()
+                            .filter(|&f| f > 0)
+                            .ok_or_else(|| format!("--fps: `{s}` is not a positive integer"))
+                    })
                     .collect::<Result<_, _>>()?;
             }
             "--duration" => {
                 let v = value("--duration")?;
-                a.duration = Some(v.parse::<f32>().ok().filter(|d| d.is_finite() && *d > 0.0).ok_or_else(|| format!("--duration: `{v}` is not a positive number of seconds"))?);
+                a.duration = Some(
+                    v.parse::<f32>()
+                        .ok()
+                        .filter(|d| d.is_finite() && *d > 0.0)
+                        .ok_or_else(|| {
+                            format!("--duration: `{v}` is not a positive number of seconds")
+                        })?,
+                );
             }
             "--json" => a.json = Some(PathBuf::from(value("--json")?)),
             "--list" => a.list = true,
@@ -63,7 +86,10 @@ fn parse() -> Result<Option<Args>, String> {
 
 /// One scenario: a scene and the schedule driving the character over it.
 fn scenarios() -> Vec<(Scene, Schedule)> {
-    let mut v: Vec<(Scene, Schedule)> = scenes::all().into_iter().map(|s| (s, Schedule::Walk)).collect();
+    let mut v: Vec<(Scene, Schedule)> = scenes::all()
+        .into_iter()
+        .map(|s| (s, Schedule::Walk))
+        .collect();
     let mut f = scenes::flat();
     f.name = "flat_run".into();
     v.push((f, Schedule::Run));
@@ -78,7 +104,13 @@ fn scenarios() -> Vec<(Scene, Schedule)> {
     v.push((s, Schedule::WalkToRun { at: 2.0 }));
     let mut i = scenes::flat();
     i.name = "flat_idle_walk_idle".into();
-    v.push((i, Schedule::IdleWalkIdle { start: 1.0, stop: 5.0 }));
+    v.push((
+        i,
+        Schedule::IdleWalkIdle {
+            start: 1.0,
+            stop: 5.0,
+        },
+    ));
     v
 }
 
@@ -101,21 +133,43 @@ fn main() -> ExitCode {
         }
         return ExitCode::SUCCESS;
     }
-    let chosen: Vec<_> = all.iter().filter(|(s, _)| args.scenarios.is_empty() || args.scenarios.iter().any(|n| s.name.contains(n.as_str()))).collect();
+    let chosen: Vec<_> = all
+        .iter()
+        .filter(|(s, _)| {
+            args.scenarios.is_empty() || args.scenarios.iter().any(|n| s.name.contains(n.as_str()))
+        })
+        .collect();
     if chosen.is_empty() {
-        eprintln!("error: no scenario matches {:?} (see --list)", args.scenarios);
+        eprintln!(
+            "error: no scenario matches {:?} (see --list)",
+            args.scenarios
+        );
         return ExitCode::from(2);
     }
     let character = Character::generated();
     let config = PredictConfig::default();
     let mut runs = Vec::new();
     if args.markdown {
-        println!("| scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |");
+        println!(
+            "| scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |"
+        );
         println!("|{}", "---|".repeat(14));
     } else {
         println!(
             "{:<32} {:>4} {:<10} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7} {:>9} {:>8} {:>8} {:>5}",
-            "scenario", "fps", "mode", "pen_max", "pen>5%", "coll", "clear_cm", "float_mm", "skate", "jerk_rms", "land_p95", "lead_ms", "reach"
+            "scenario",
+            "fps",
+            "mode",
+            "pen_max",
+            "pen>5%",
+            "coll",
+            "clear_cm",
+            "float_mm",
+            "skate",
+            "jerk_rms",
+            "land_p95",
+            "lead_ms",
+            "reach"
         );
     }
     for (i, (scene, schedule)) in chosen.iter().enumerate() {
@@ -129,7 +183,15 @@ fn main() -> ExitCode {
         };
         for &fps in &args.fps {
             for mode in [Mode::Reactive, Mode::Predictive] {
-                let run = match simulate(&terrain, &character, *schedule, mode, fps, args.duration.unwrap_or(schedule.duration()), &config) {
+                let run = match simulate(
+                    &terrain,
+                    &character,
+                    *schedule,
+                    mode,
+                    fps,
+                    args.duration.unwrap_or(schedule.duration()),
+                    &config,
+                ) {
                     Ok(r) => r,
                     Err(e) => {
                         eprintln!("error: scenario {} at {fps} Hz: {e}", scene.name);
@@ -138,7 +200,13 @@ fn main() -> ExitCode {
                 };
                 let m = measure(&run, &terrain, &config);
                 if args.markdown {
-                    print_markdown_row(&scene.name, fps, mode, &m, run.prediction_queries + run.reactive_traces);
+                    print_markdown_row(
+                        &scene.name,
+                        fps,
+                        mode,
+                        &m,
+                        run.prediction_queries + run.reactive_traces,
+                    );
                 } else {
                     print_row(&scene.name, fps, mode, &m);
                 }

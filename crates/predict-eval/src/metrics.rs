@@ -6,6 +6,9 @@
 //! under its footprint). A swing's first and last 10 % are its lift-off and touchdown, where the
 //! foot is on the ground by design; clearance and collisions are counted over the middle 80 %.
 
+// Per-foot loops index frames, gaps and feet by the same side index.
+#![allow(clippy::needless_range_loop)]
+
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::predict::landing::{foot_box_half_extents, foot_yaw};
@@ -51,24 +54,45 @@ pub struct Metrics {
 /// `None` with no ground under it. The box is the foot: its sole `foot_height_modify` below the
 /// ankle along the foot's tilted up, reaching from the ankle toward the toe, turned by the foot's
 /// yaw and ground tilt. The gap is how far the box can drop (or must rise) to touch the terrain.
-pub fn foot_gap<T: Terrain + ?Sized>(terrain: &T, f: &FootFrame, config: &PredictConfig) -> Option<f32> {
+pub fn foot_gap<T: Terrain + ?Sized>(
+    terrain: &T,
+    f: &FootFrame,
+    config: &PredictConfig,
+) -> Option<f32> {
     let half = foot_box_half_extents(config);
     let yaw = foot_yaw(f.raw_ankle, f.toe, 0.0);
     let rotation = f.tilt * Quat::from_rotation_y(yaw);
     let reach = Vec3::new(f.toe.x - f.raw_ankle.x, 0.0, f.toe.z - f.raw_ankle.z).length() * 0.5;
     let centre = f.ankle + rotation * Vec3::new(0.0, half.y - config.foot_height_modify, reach);
     let lift = 1.0;
-    let sweep = BoxSweep { center: centre + Vec3::Y * lift, half_extents: half, rotation, direction: Vec3::NEG_Y, max_distance: 3.0 };
-    terrain.sweep_box(&sweep).ok().flatten().and_then(|h| match h.status {
-        HitStatus::Clear => Some(h.time_of_impact - lift),
-        HitStatus::StartInside => Some(-lift),
-        HitStatus::BackFace => None,
-    })
+    let sweep = BoxSweep {
+        center: centre + Vec3::Y * lift,
+        half_extents: half,
+        rotation,
+        direction: Vec3::NEG_Y,
+        max_distance: 3.0,
+    };
+    terrain
+        .sweep_box(&sweep)
+        .ok()
+        .flatten()
+        .and_then(|h| match h.status {
+            HitStatus::Clear => Some(h.time_of_impact - lift),
+            HitStatus::StartInside => Some(-lift),
+            HitStatus::BackFace => None,
+        })
 }
 
 /// Height of the highest terrain under a foot's (untilted) footprint.
-fn ground_under<T: Terrain + ?Sized>(terrain: &T, f: &FootFrame, config: &PredictConfig) -> Option<f32> {
-    let flat = FootFrame { tilt: Quat::IDENTITY, ..*f };
+fn ground_under<T: Terrain + ?Sized>(
+    terrain: &T,
+    f: &FootFrame,
+    config: &PredictConfig,
+) -> Option<f32> {
+    let flat = FootFrame {
+        tilt: Quat::IDENTITY,
+        ..*f
+    };
     let sole = f.ankle.y - config.foot_height_modify;
     foot_gap(terrain, &flat, config).map(|gap| sole - gap)
 }
@@ -87,7 +111,11 @@ fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
 pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConfig) -> Metrics {
     let frames = &run.frames;
     let fps = run.fps as f64;
-    let mut m = Metrics { frames: frames.len(), min_swing_clearance_cm: f64::INFINITY, ..Metrics::default() };
+    let mut m = Metrics {
+        frames: frames.len(),
+        min_swing_clearance_cm: f64::INFINITY,
+        ..Metrics::default()
+    };
     let mut over5 = 0usize;
     let mut foot_frames = 0usize;
     // Per foot, per frame: the foot box's gap to the terrain.
@@ -138,7 +166,11 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
     if !m.min_swing_clearance_cm.is_finite() {
         m.min_swing_clearance_cm = 0.0;
     }
-    m.penetration_frames_over_5mm_pct = if foot_frames > 0 { 100.0 * over5 as f64 / foot_frames as f64 } else { 0.0 };
+    m.penetration_frames_over_5mm_pct = if foot_frames > 0 {
+        100.0 * over5 as f64 / foot_frames as f64
+    } else {
+        0.0
+    };
 
     // Skating (Guided Motion Diffusion's calculate_skating_ratio, on the sole's height over ground).
     let mut skating = 0usize;
@@ -154,22 +186,34 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
             }
         }
     }
-    m.skating_ratio = if counted > 0 { skating as f64 / counted as f64 } else { 0.0 };
+    m.skating_ratio = if counted > 0 {
+        skating as f64 / counted as f64
+    } else {
+        0.0
+    };
 
     // Pelvis jerk: third difference of the pelvis height.
     let p: Vec<f64> = frames.iter().map(|f| f64::from(f.pelvis)).collect();
-    let jerks: Vec<f64> = p.windows(4).map(|w| (w[3] - 3.0 * w[2] + 3.0 * w[1] - w[0]) * fps * fps * fps).collect();
-    m.pelvis_jerk_rms = if jerks.is_empty() { 0.0 } else { (jerks.iter().map(|j| j * j).sum::<f64>() / jerks.len() as f64).sqrt() };
+    let jerks: Vec<f64> = p
+        .windows(4)
+        .map(|w| (w[3] - 3.0 * w[2] + 3.0 * w[1] - w[0]) * fps * fps * fps)
+        .collect();
+    m.pelvis_jerk_rms = if jerks.is_empty() {
+        0.0
+    } else {
+        (jerks.iter().map(|j| j * j).sum::<f64>() / jerks.len() as f64).sqrt()
+    };
 
     // Landing error: at each touchdown, the prediction made for that swing against the ankle.
     let mut errors = Vec::new();
     for side in 0..2 {
         for k in 1..frames.len() {
             let (prev, now) = (&frames[k - 1].feet[side], &frames[k].feet[side]);
-            if prev.in_swing && !now.in_swing {
-                if let Some(pred) = prev.predicted_landing {
-                    errors.push(f64::from(pred.distance(now.ankle)) * 100.0);
-                }
+            if prev.in_swing
+                && !now.in_swing
+                && let Some(pred) = prev.predicted_landing
+            {
+                errors.push(f64::from(pred.distance(now.ankle)) * 100.0);
             }
         }
     }
@@ -188,7 +232,8 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
             while k < frames.len() && frames[k].feet[side].in_swing {
                 k += 1;
             }
-            let base_offset = frames[start].feet[side].ankle.y - frames[start].feet[side].raw_ankle.y;
+            let base_offset =
+                frames[start].feet[side].ankle.y - frames[start].feet[side].raw_ankle.y;
             let rise = (start..k).find(|&j| {
                 let f = &frames[j].feet[side];
                 f.ankle.y - f.raw_ankle.y > base_offset + 0.01
@@ -198,7 +243,14 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
             let base = ground_under(terrain, &frames[start].feet[side], config);
             let edge = (start..k).find(|&j| {
                 let f = &frames[j].feet[side];
-                let g = ground_under(terrain, &FootFrame { ankle: f.raw_ankle + Vec3::Y * base_offset, ..*f }, config);
+                let g = ground_under(
+                    terrain,
+                    &FootFrame {
+                        ankle: f.raw_ankle + Vec3::Y * base_offset,
+                        ..*f
+                    },
+                    config,
+                );
                 matches!((g, base), (Some(g), Some(b)) if g > b + 0.05)
             });
             if let (Some(r), Some(e)) = (rise, edge) {
@@ -208,6 +260,10 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
             }
         }
     }
-    m.reaction_lead_ms = if leads.is_empty() { None } else { Some(leads.iter().sum::<f64>() / leads.len() as f64) };
+    m.reaction_lead_ms = if leads.is_empty() {
+        None
+    } else {
+        Some(leads.iter().sum::<f64>() / leads.len() as f64)
+    };
     m
 }

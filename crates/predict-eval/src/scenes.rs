@@ -40,10 +40,18 @@ fn extrude(name: &str, profile: &[(f32, f32)]) -> Scene {
         for t in [[base, base + 1, base + 2], [base, base + 2, base + 3]] {
             let [a, b, c] = t.map(|i| vertices[i as usize]);
             let n = (b - a).cross(c - a);
-            triangles.push(if n.dot(want) >= 0.0 { t } else { [t[0], t[2], t[1]] });
+            triangles.push(if n.dot(want) >= 0.0 {
+                t
+            } else {
+                [t[0], t[2], t[1]]
+            });
         }
     }
-    Scene { name: name.into(), vertices, triangles }
+    Scene {
+        name: name.into(),
+        vertices,
+        triangles,
+    }
 }
 
 /// A heightfield over the path, `spacing` metres between vertices.
@@ -53,7 +61,10 @@ fn heightfield(name: &str, spacing: f32, height: impl Fn(f32, f32) -> f32) -> Sc
     let mut vertices = Vec::with_capacity(nx * nz);
     for i in 0..nx {
         for j in 0..nz {
-            let (x, z) = (-HALF_WIDTH + i as f32 * spacing, Z_START + j as f32 * spacing);
+            let (x, z) = (
+                -HALF_WIDTH + i as f32 * spacing,
+                Z_START + j as f32 * spacing,
+            );
             vertices.push(Vec3::new(x, height(x, z), z));
         }
     }
@@ -65,7 +76,11 @@ fn heightfield(name: &str, spacing: f32, height: impl Fn(f32, f32) -> f32) -> Sc
             triangles.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
         }
     }
-    Scene { name: name.into(), vertices, triangles }
+    Scene {
+        name: name.into(),
+        vertices,
+        triangles,
+    }
 }
 
 /// Flat ground at height 0.
@@ -91,7 +106,13 @@ pub fn stairs(riser_cm: u32, up: bool) -> Scene {
     let steps = 10;
     let mut profile = Vec::new();
     let total = riser * steps as f32;
-    let height = |k: usize| if up { riser * k as f32 } else { total - riser * k as f32 };
+    let height = |k: usize| {
+        if up {
+            riser * k as f32
+        } else {
+            total - riser * k as f32
+        }
+    };
     profile.push((Z_START, height(0)));
     for k in 0..steps {
         let z = 2.0 + tread * k as f32;
@@ -108,7 +129,17 @@ pub fn stairs(riser_cm: u32, up: bool) -> Scene {
 pub fn single_box(height_cm: u32, at: f32) -> Scene {
     let h = height_cm as f32 / 100.0;
     let name = format!("box_{height_cm}cm_at_{:.0}cm", at * 100.0);
-    extrude(&name, &[(Z_START, 0.0), (at, 0.0), (at, h), (at + 0.2, h), (at + 0.2, 0.0), (Z_END, 0.0)])
+    extrude(
+        &name,
+        &[
+            (Z_START, 0.0),
+            (at, 0.0),
+            (at, h),
+            (at + 0.2, h),
+            (at + 0.2, 0.0),
+            (Z_END, 0.0),
+        ],
+    )
 }
 
 /// Random bumps: a sum of sines with amplitude `amplitude_cm` and wavelengths around
@@ -126,16 +157,27 @@ pub fn bumps(amplitude_cm: u32, wavelength: f32, seed: u64) -> Scene {
         .map(|_| {
             let angle = next() * core::f32::consts::TAU;
             let k = core::f32::consts::TAU / (wavelength * (0.7 + 0.6 * next()));
-            (angle.cos() * k, angle.sin() * k, next() * core::f32::consts::TAU, 0.25 + 0.25 * next())
+            (
+                angle.cos() * k,
+                angle.sin() * k,
+                next() * core::f32::consts::TAU,
+                0.25 + 0.25 * next(),
+            )
         })
         .collect();
     let total: f32 = waves.iter().map(|w| w.3).sum();
     let amp = amplitude_cm as f32 / 100.0;
-    let name = format!("bumps_{amplitude_cm}cm_{:.0}cm_seed{seed}", wavelength * 100.0);
+    let name = format!(
+        "bumps_{amplitude_cm}cm_{:.0}cm_seed{seed}",
+        wavelength * 100.0
+    );
     heightfield(&name, 0.04, move |x, z| {
         // Flat run-up so every run starts on level ground.
         let fade = ((z - 0.5) / 1.0).clamp(0.0, 1.0);
-        let h: f32 = waves.iter().map(|&(kx, kz, ph, a)| a * (kx * x + kz * z + ph).sin()).sum();
+        let h: f32 = waves
+            .iter()
+            .map(|&(kx, kz, ph, a)| a * (kx * x + kz * z + ph).sin())
+            .sum();
         fade * amp * h / total
     })
 }
@@ -149,7 +191,17 @@ pub fn mixed() -> Scene {
         p.push((z, 0.15 * k as f32));
         p.push((z, 0.15 * (k + 1) as f32));
     }
-    p.extend([(4.5, 0.6), (4.5, 0.8), (4.7, 0.8), (4.7, 0.6), (6.0, 0.6), (9.0, 0.0), (10.5, 0.0), (10.5, 0.12), (Z_END, 0.12)]);
+    p.extend([
+        (4.5, 0.6),
+        (4.5, 0.8),
+        (4.7, 0.8),
+        (4.7, 0.6),
+        (6.0, 0.6),
+        (9.0, 0.0),
+        (10.5, 0.0),
+        (10.5, 0.12),
+        (Z_END, 0.12),
+    ]);
     extrude("mixed", &p)
 }
 

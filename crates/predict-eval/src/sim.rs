@@ -94,7 +94,9 @@ impl Schedule {
             Self::Run => (1.0, 1.0),
             Self::WalkToRun { at } => (1.0, ((t - at) / 0.4).clamp(0.0, 1.0)),
             Self::IdleWalkIdle { start, stop } => {
-                let m = ((t - start) / 0.5).clamp(0.0, 1.0).min(((stop - t) / 0.5).clamp(0.0, 1.0));
+                let m = ((t - start) / 0.5)
+                    .clamp(0.0, 1.0)
+                    .min(((stop - t) / 0.5).clamp(0.0, 1.0));
                 (m, 0.0)
             }
         }
@@ -174,7 +176,11 @@ pub struct Run {
 #[must_use]
 pub fn ground_height<T: Terrain + ?Sized>(terrain: &T, x: f32, z: f32) -> Option<f32> {
     let top = 50.0;
-    terrain.cast_ray(&Ray::new(Vec3::new(x, top, z), Vec3::NEG_Y, 100.0)).ok().flatten().map(|h| h.point.y)
+    terrain
+        .cast_ray(&Ray::new(Vec3::new(x, top, z), Vec3::NEG_Y, 100.0))
+        .ok()
+        .flatten()
+        .map(|h| h.point.y)
 }
 
 /// The root (capsule bottom) height along the path: the ground under `x = 0` sampled every
@@ -195,10 +201,14 @@ impl RootProfile {
         let step = 0.01;
         let half = 40; // 0.4 m each side
         let n = ((to - from) / step).ceil() as usize + 1;
-        let raw: Vec<Option<f32>> =
-            (0..n + 2 * half).map(|i| ground_height(terrain, 0.0, from + (i as f32 - half as f32) * step)).collect();
-        let window: Vec<f32> =
-            (0..=2 * half).map(|k| 0.5 + 0.5 * ((k as f32 - half as f32) / half as f32 * core::f32::consts::PI).cos()).collect();
+        let raw: Vec<Option<f32>> = (0..n + 2 * half)
+            .map(|i| ground_height(terrain, 0.0, from + (i as f32 - half as f32) * step))
+            .collect();
+        let window: Vec<f32> = (0..=2 * half)
+            .map(|k| {
+                0.5 + 0.5 * ((k as f32 - half as f32) / half as f32 * core::f32::consts::PI).cos()
+            })
+            .collect();
         let heights = (0..n)
             .map(|i| {
                 let (mut sum, mut weight) = (0.0, 0.0);
@@ -211,7 +221,11 @@ impl RootProfile {
                 if weight > 0.0 { sum / weight } else { 0.0 }
             })
             .collect();
-        Self { start: from, step, heights }
+        Self {
+            start: from,
+            step,
+            heights,
+        }
     }
 
     /// Height and its slope `dy/dz` at `z` (clamped to the sampled range).
@@ -222,7 +236,12 @@ impl RootProfile {
         let i = (x.floor() as usize).min(n.saturating_sub(2));
         let s = x - i as f32;
         let h = |j: isize| self.heights[j.clamp(0, n as isize - 1) as usize];
-        let (p0, p1, p2, p3) = (h(i as isize - 1), h(i as isize), h(i as isize + 1), h(i as isize + 2));
+        let (p0, p1, p2, p3) = (
+            h(i as isize - 1),
+            h(i as isize),
+            h(i as isize + 1),
+            h(i as isize + 2),
+        );
         // Catmull–Rom.
         let a = -0.5 * p0 + 1.5 * p1 - 1.5 * p2 + 0.5 * p3;
         let b = p0 - 2.5 * p1 + 2.0 * p2 - 0.5 * p3;
@@ -246,7 +265,10 @@ pub fn simulate(
     duration: f32,
     config: &PredictConfig,
 ) -> Result<Run, SolveError> {
-    let config = PredictConfig { is_apply_predict_ik: mode == Mode::Predictive, ..*config };
+    let config = PredictConfig {
+        is_apply_predict_ik: mode == Mode::Predictive,
+        ..*config
+    };
     let rig = character.rig;
     let clips = [&character.idle, &character.walk, &character.run];
     let mut ik = FootIk::new(2);
@@ -256,19 +278,32 @@ pub fn simulate(
     let mut z = 0.0f32;
     let mut out = Vec::with_capacity(frames);
     let mut predicted = [None::<Vec3>; 2];
-    let top_speed = [&character.walk, &character.run].iter().map(|c| c.root_velocity.length()).fold(0.0, f32::max);
+    let top_speed = [&character.walk, &character.run]
+        .iter()
+        .map(|c| c.root_velocity.length())
+        .fold(0.0, f32::max);
     let profile = RootProfile::new(terrain, -1.0, top_speed * duration + 2.0);
     for k in 0..frames {
         let t = k as f32 * dt;
         let (m, w) = schedule.weights(t);
         let weights = [(1.0 - m).max(0.0), m * (1.0 - w), m * w];
         // Keep a sliver of idle so the weights never all vanish.
-        let weights = if weights.iter().sum::<f32>() <= 0.0 { [1.0, 0.0, 0.0] } else { weights };
+        let weights = if weights.iter().sum::<f32>() <= 0.0 {
+            [1.0, 0.0, 0.0]
+        } else {
+            weights
+        };
         let lengths = clips.map(Clip::length);
         let group = SyncGroup::new(&lengths, &weights).expect("generated weights are valid");
         let leader_length = lengths[group.leader()];
         // Followers keep the leader's progress; the root travels what the blended feet cover.
-        let speed: f32 = group.weights().iter().zip(&clips).map(|(b, c)| b * c.root_velocity.length() * c.length()).sum::<f32>() / leader_length;
+        let speed: f32 = group
+            .weights()
+            .iter()
+            .zip(&clips)
+            .map(|(b, c)| b * c.root_velocity.length() * c.length())
+            .sum::<f32>()
+            / leader_length;
         if k > 0 {
             progress = (progress + dt / leader_length).rem_euclid(1.0);
             z += speed * dt;
@@ -278,7 +313,8 @@ pub fn simulate(
         let root = Vec3::new(0.0, root_y, z);
         let mut legs = [LegPose::default(); 2];
         for (side, leg) in legs.iter_mut().enumerate() {
-            let ankle = group.reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
+            let ankle =
+                group.reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
             let toe = group.reblend(&[0, 1, 2].map(|i| clips[i].toe_root_space(side, times[i])));
             *leg = gait::leg_pose(&rig, side, ankle, toe);
         }
@@ -297,19 +333,32 @@ pub fn simulate(
         };
         let output = ik.update(&input, terrain, &config)?;
         let targets = output.targets;
-        let mut frame = Frame { time: t, root, pelvis: root.y + rig.hip_height + targets.pelvis_offset.y, ..Frame::default() };
+        let mut frame = Frame {
+            time: t,
+            root,
+            pelvis: root.y + rig.hip_height + targets.pelvis_offset.y,
+            ..Frame::default()
+        };
         for side in 0..2 {
             let debug = &output.debug[side];
             if debug.in_swing {
                 if debug.swing_progress == 0.0 || predicted[side].is_none() {
-                    predicted[side] = if mode == Mode::Predictive { debug.plan.map(|p| p.landing) } else { None };
+                    predicted[side] = if mode == Mode::Predictive {
+                        debug.plan.map(|p| p.landing)
+                    } else {
+                        None
+                    };
                 }
             } else {
                 predicted[side] = None;
             }
             let leg = legs[side];
             let hip = root + leg.hip + targets.pelvis_offset;
-            let bone = TwoBone { hip, knee: root + leg.knee + targets.pelvis_offset, ankle: root + leg.ankle + targets.pelvis_offset };
+            let bone = TwoBone {
+                hip,
+                knee: root + leg.knee + targets.pelvis_offset,
+                ankle: root + leg.ankle + targets.pelvis_offset,
+            };
             let solved = solve_two_bone(&bone, targets.feet()[side].ankle_world, Vec3::Z, 0.999);
             frame.feet[side] = FootFrame {
                 raw_ankle: root + leg.ankle,
@@ -324,5 +373,10 @@ pub fn simulate(
         }
         out.push(frame);
     }
-    Ok(Run { fps, frames: out, prediction_queries: ik.prediction_queries(), reactive_traces: ik.reactive_traces() })
+    Ok(Run {
+        fps,
+        frames: out,
+        prediction_queries: ik.prediction_queries(),
+        reactive_traces: ik.reactive_traces(),
+    })
 }

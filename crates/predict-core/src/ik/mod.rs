@@ -24,7 +24,9 @@ use crate::math::acos_clamped;
 /// follows the ground. A zero or non-finite normal gives no tilt.
 #[must_use]
 pub fn ground_tilt(normal: Vec3, max_tilt: f32) -> Quat {
-    let Some(n) = normal.try_normalize() else { return Quat::IDENTITY };
+    let Some(n) = normal.try_normalize() else {
+        return Quat::IDENTITY;
+    };
     let angle = acos_clamped(n.y);
     if angle < 1e-6 {
         return Quat::IDENTITY;

@@ -35,7 +35,12 @@ pub struct TwoBoneSolution {
 ///
 /// For valid results the leg's bones must have non-zero length and all inputs be finite.
 #[must_use]
-pub fn solve_two_bone(leg: &TwoBone, target: Vec3, pole: Vec3, max_reach_fraction: f32) -> TwoBoneSolution {
+pub fn solve_two_bone(
+    leg: &TwoBone,
+    target: Vec3,
+    pole: Vec3,
+    max_reach_fraction: f32,
+) -> TwoBoneSolution {
     let l1 = leg.hip.distance(leg.knee);
     let l2 = leg.knee.distance(leg.ankle);
     let to = target - leg.hip;
@@ -45,7 +50,10 @@ pub fn solve_two_bone(leg: &TwoBone, target: Vec3, pole: Vec3, max_reach_fractio
     let max = full * max_reach_fraction.clamp(0.0, 1.0);
     let min = (l1 - l2).abs() + 1e-5;
     let d = dist.clamp(min, max.max(min));
-    let dir = to.try_normalize().or_else(|| (leg.ankle - leg.hip).try_normalize()).unwrap_or(Vec3::NEG_Y);
+    let dir = to
+        .try_normalize()
+        .or_else(|| (leg.ankle - leg.hip).try_normalize())
+        .unwrap_or(Vec3::NEG_Y);
     // Law of cosines at the hip.
     let cos_a = ((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d)).clamp(-1.0, 1.0);
     let sin_a = sqrt((1.0 - cos_a * cos_a).max(0.0));
@@ -59,7 +67,12 @@ pub fn solve_two_bone(leg: &TwoBone, target: Vec3, pole: Vec3, max_reach_fractio
         .unwrap_or_else(|| dir.any_orthonormal_vector());
     let knee = leg.hip + dir * (l1 * cos_a) + bend * (l1 * sin_a);
     let ankle = leg.hip + dir * d;
-    TwoBoneSolution { knee, ankle, over_reach, clamped: (d - dist).abs() > 1e-6 }
+    TwoBoneSolution {
+        knee,
+        ankle,
+        over_reach,
+        clamped: (d - dist).abs() > 1e-6,
+    }
 }
 
 #[cfg(test)]
@@ -67,7 +80,11 @@ mod tests {
     use super::*;
 
     fn leg() -> TwoBone {
-        TwoBone { hip: Vec3::new(0.0, 1.0, 0.0), knee: Vec3::new(0.0, 0.55, 0.05), ankle: Vec3::new(0.0, 0.1, 0.0) }
+        TwoBone {
+            hip: Vec3::new(0.0, 1.0, 0.0),
+            knee: Vec3::new(0.0, 0.55, 0.05),
+            ankle: Vec3::new(0.0, 0.1, 0.0),
+        }
     }
 
     #[test]

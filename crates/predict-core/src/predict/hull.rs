@@ -19,7 +19,10 @@ pub struct UpperHull {
 
 impl Default for UpperHull {
     fn default() -> Self {
-        Self { points: [Vec2::ZERO; MAX_HULL_POINTS], len: 0 }
+        Self {
+            points: [Vec2::ZERO; MAX_HULL_POINTS],
+            len: 0,
+        }
     }
 }
 
@@ -44,7 +47,9 @@ impl UpperHull {
                 hull.len -= 1;
             }
             // Drop points that would make a concave (upward-dipping) turn.
-            while hull.len >= 2 && cross(hull.points[hull.len - 2], hull.points[hull.len - 1], p) >= 0.0 {
+            while hull.len >= 2
+                && cross(hull.points[hull.len - 2], hull.points[hull.len - 1], p) >= 0.0
+            {
                 hull.len -= 1;
             }
             hull.points[hull.len] = p;
@@ -80,7 +85,13 @@ impl UpperHull {
     pub fn max_over(&self, a: f32, b: f32) -> Option<f32> {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         let ends = self.height_at(a)?.max(self.height_at(b)?);
-        Some(self.points().iter().filter(|p| p.x > a && p.x < b).map(|p| p.y).fold(ends, f32::max))
+        Some(
+            self.points()
+                .iter()
+                .filter(|p| p.x > a && p.x < b)
+                .map(|p| p.y)
+                .fold(ends, f32::max),
+        )
     }
 
     /// The highest point of the hull.
@@ -96,9 +107,22 @@ mod tests {
 
     #[test]
     fn hull_drops_dips_and_keeps_bumps() {
-        let pts = [Vec2::new(0.0, 0.0), Vec2::new(0.2, -0.3), Vec2::new(0.4, 0.2), Vec2::new(0.6, 0.1), Vec2::new(1.0, 0.0)];
+        let pts = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.2, -0.3),
+            Vec2::new(0.4, 0.2),
+            Vec2::new(0.6, 0.1),
+            Vec2::new(1.0, 0.0),
+        ];
         let h = UpperHull::from_sorted(&pts);
-        assert_eq!(h.points(), &[Vec2::new(0.0, 0.0), Vec2::new(0.4, 0.2), Vec2::new(1.0, 0.0)]);
+        assert_eq!(
+            h.points(),
+            &[
+                Vec2::new(0.0, 0.0),
+                Vec2::new(0.4, 0.2),
+                Vec2::new(1.0, 0.0)
+            ]
+        );
         assert!((h.height_at(0.2).unwrap() - 0.1).abs() < 1e-6);
         assert_eq!(h.height_at(-1.0), Some(0.0));
         assert_eq!(h.max_height(), Some(0.2));
@@ -108,9 +132,21 @@ mod tests {
 
     #[test]
     fn hull_equal_x_keeps_highest() {
-        let pts = [Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.1), Vec2::new(0.5, 0.3), Vec2::new(1.0, 0.0)];
+        let pts = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.5, 0.1),
+            Vec2::new(0.5, 0.3),
+            Vec2::new(1.0, 0.0),
+        ];
         let h = UpperHull::from_sorted(&pts);
-        assert_eq!(h.points(), &[Vec2::new(0.0, 0.0), Vec2::new(0.5, 0.3), Vec2::new(1.0, 0.0)]);
+        assert_eq!(
+            h.points(),
+            &[
+                Vec2::new(0.0, 0.0),
+                Vec2::new(0.5, 0.3),
+                Vec2::new(1.0, 0.0)
+            ]
+        );
         assert_eq!(UpperHull::from_sorted(&[]).height_at(0.0), None);
     }
 }

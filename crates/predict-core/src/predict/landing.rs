@@ -45,20 +45,33 @@ fn rest_foot<T: Terrain + ?Sized>(
         let s = back + (front - back) * k as f32 / (REST_SAMPLES - 1) as f32;
         let origin = Vec3::new(a.x, sole + 0.01, a.z) + fwd * s;
         let ray = Ray::new(origin, Vec3::NEG_Y, config.vertical_trace_height * 2.0);
-        if let Ok(Some(hit)) = terrain.cast_ray(&ray) {
-            if !hit.back_face {
-                pts[n] = glam::Vec2::new(s, hit.point.y);
-                n += 1;
-            }
+        if let Ok(Some(hit)) = terrain.cast_ray(&ray)
+            && !hit.back_face
+        {
+            pts[n] = glam::Vec2::new(s, hit.point.y);
+            n += 1;
         }
     }
     let hull = UpperHull::from_sorted(&pts[..n]);
     let Some(ground) = hull.height_at(0.0) else {
-        return (sole, if contact_normal.y > 0.5 { contact_normal } else { Vec3::Y });
+        return (
+            sole,
+            if contact_normal.y > 0.5 {
+                contact_normal
+            } else {
+                Vec3::Y
+            },
+        );
     };
     let p = hull.points();
-    let i = p.partition_point(|q| q.x <= 0.0).clamp(1, p.len().max(2) - 1);
-    let pitch = if p.len() >= 2 { (p[i].y - p[i - 1].y) / (p[i].x - p[i - 1].x) } else { 0.0 };
+    let i = p
+        .partition_point(|q| q.x <= 0.0)
+        .clamp(1, p.len().max(2) - 1);
+    let pitch = if p.len() >= 2 {
+        (p[i].y - p[i - 1].y) / (p[i].x - p[i - 1].x)
+    } else {
+        0.0
+    };
     // A rigid sole only rocks onto planar ground (a slope). Over an edge (a step's nose, a curb)
     // the samples fall away from the supporting line; the foot then stays level on the box's
     // resting height, as the swing's flat-box profile assumes.
@@ -66,7 +79,11 @@ fn rest_foot<T: Terrain + ?Sized>(
     if pts[..n].iter().any(|q| line(q.x) - q.y > PLANAR_TOLERANCE) || p.len() < 2 {
         return (sole, Vec3::Y);
     }
-    let roll = if contact_normal.y > 0.5 { -contact_normal.dot(side) / contact_normal.y } else { 0.0 };
+    let roll = if contact_normal.y > 0.5 {
+        -contact_normal.dot(side) / contact_normal.y
+    } else {
+        0.0
+    };
     let normal = (Vec3::Y - fwd * pitch - side * roll).normalize_or(Vec3::Y);
     // The tilted sole must stay on or above everything under the footprint, off the centre line
     // too: sweep the tilted foot box down onto the ground (exact, separating axes).
@@ -104,7 +121,11 @@ pub fn foot_box_half_extents(config: &PredictConfig) -> Vec3 {
 #[must_use]
 pub fn foot_yaw(ankle: Vec3, toe: Vec3, fallback: f32) -> f32 {
     let d = toe - ankle;
-    if d.x * d.x + d.z * d.z < 1e-10 { fallback } else { crate::math::atan2(d.x, d.z) }
+    if d.x * d.x + d.z * d.z < 1e-10 {
+        fallback
+    } else {
+        crate::math::atan2(d.x, d.z)
+    }
 }
 
 /// A landing query: where the raw animation puts the foot at landing.
@@ -157,7 +178,12 @@ pub fn find_landing<T: Terrain + ?Sized>(
     let raw_sole = query.ankle_world.y - config.foot_height_modify;
     let centre_xz = (query.ankle_world + query.toe_world) * 0.5;
     let start_bottom = raw_sole + vth;
-    let sweep = BoxSweep::vertical(Vec3::new(centre_xz.x, start_bottom + half.y, centre_xz.z), half, query.yaw, 2.0 * vth);
+    let sweep = BoxSweep::vertical(
+        Vec3::new(centre_xz.x, start_bottom + half.y, centre_xz.z),
+        half,
+        query.yaw,
+        2.0 * vth,
+    );
     trace.sweep = Some(sweep);
     let hit = terrain.sweep_box(&sweep).map_err(|_| Rejection::Query)?;
     trace.hit = hit;
@@ -167,20 +193,31 @@ pub fn find_landing<T: Terrain + ?Sized>(
         Some(_) => {
             // Started inside: the real top surface is hidden. Look again from high above.
             let lift = config.enable_trace_height;
-            let retry = BoxSweep { center: sweep.center + lift, max_distance: lift.y.max(0.0) + 2.0 * vth, ..sweep };
+            let retry = BoxSweep {
+                center: sweep.center + lift,
+                max_distance: lift.y.max(0.0) + 2.0 * vth,
+                ..sweep
+            };
             trace.retry = Some(retry);
             let h = terrain.sweep_box(&retry).map_err(|_| Rejection::Query)?;
             trace.retry_hit = h;
             match h {
-                Some(h) if h.status == HitStatus::Clear => (retry.center.y - half.y - h.time_of_impact, h.normal),
+                Some(h) if h.status == HitStatus::Clear => {
+                    (retry.center.y - half.y - h.time_of_impact, h.normal)
+                }
                 _ => return Err(Rejection::NoLandingHit),
             }
         }
     };
-    let contact = trace.retry_hit.or(trace.hit).map_or(Vec3::new(query.ankle_world.x, sole, query.ankle_world.z), |h| h.point);
+    let contact = trace.retry_hit.or(trace.hit).map_or(
+        Vec3::new(query.ankle_world.x, sole, query.ankle_world.z),
+        |h| h.point,
+    );
     let (ground, normal) = rest_foot(terrain, query, sole, contact, normal, half, config);
     if ground - raw_sole > vth {
-        return Err(Rejection::LandingTooHigh { height: ground - raw_sole });
+        return Err(Rejection::LandingTooHigh {
+            height: ground - raw_sole,
+        });
     }
     if raw_sole - ground > vth {
         return Err(Rejection::NoLandingHit);
@@ -188,5 +225,9 @@ pub fn find_landing<T: Terrain + ?Sized>(
     // The ankle sits `foot_height_modify` above the sole along the ground normal (as ALS does).
     let a = query.ankle_world;
     let ankle_target = Vec3::new(a.x, ground, a.z) + normal * config.foot_height_modify;
-    Ok(Landing { sole_height: ground, ankle_target, normal })
+    Ok(Landing {
+        sole_height: ground,
+        ankle_target,
+        normal,
+    })
 }

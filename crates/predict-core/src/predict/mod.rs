@@ -52,10 +52,17 @@ pub enum Rejection {
 impl fmt::Display for Rejection {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::NoLandingHit => f.write_str("no ground within vertical_trace_height of the raw landing"),
-            Self::LandingTooHigh { height } => write!(f, "landing surface {height:.3} m above the raw landing"),
+            Self::NoLandingHit => {
+                f.write_str("no ground within vertical_trace_height of the raw landing")
+            }
+            Self::LandingTooHigh { height } => {
+                write!(f, "landing surface {height:.3} m above the raw landing")
+            }
             Self::TransitionTooHigh { progress, height } => {
-                write!(f, "obstacle {height:.3} m high at {progress:.3} m along the swing")
+                write!(
+                    f,
+                    "obstacle {height:.3} m high at {progress:.3} m along the swing"
+                )
             }
             Self::Query => f.write_str("a terrain query was refused"),
         }

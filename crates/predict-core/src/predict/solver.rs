@@ -8,7 +8,7 @@ use super::Rejection;
 use super::landing::{Landing, LandingQuery, LandingTrace, find_landing, foot_yaw};
 use super::smootherstep;
 use super::swing::SwingPlan;
-use super::transitions::{SwingProfile, profile_swing};
+use super::transitions::{SwingEnds, SwingProfile, profile_swing};
 use crate::blend::{BlendError, MAX_BLEND_CLIPS, PerClip, SyncGroup};
 use crate::clip::Clip;
 use crate::config::{ConfigError, PredictConfig};
@@ -116,12 +116,25 @@ impl fmt::Display for SolveError {
             Self::Config(e) => e.fmt(f),
             Self::Blend(e) => e.fmt(f),
             Self::Terrain(e) => e.fmt(f),
-            Self::FootCount { clip, found, expected } => {
-                write!(f, "clip {clip} has {found} feet but {expected} legs were given")
+            Self::FootCount {
+                clip,
+                found,
+                expected,
+            } => {
+                write!(
+                    f,
+                    "clip {clip} has {found} feet but {expected} legs were given"
+                )
             }
-            Self::LegCount { found, expected } => write!(f, "{found} legs given, the solver has {expected} feet"),
-            Self::TimesCount { found, expected } => write!(f, "{found} clip times given, {expected} expected"),
-            Self::BadInput(field) => write!(f, "frame input `{field}` is not finite (or dt is negative)"),
+            Self::LegCount { found, expected } => {
+                write!(f, "{found} legs given, the solver has {expected} feet")
+            }
+            Self::TimesCount { found, expected } => {
+                write!(f, "{found} clip times given, {expected} expected")
+            }
+            Self::BadInput(field) => {
+                write!(f, "frame input `{field}` is not finite (or dt is negative)")
+            }
         }
     }
 }
@@ -325,23 +338,36 @@ impl FootIk {
         validate_input(input)?;
         let n = self.count;
         if input.legs.len() != n {
-            return Err(SolveError::LegCount { found: input.legs.len(), expected: n });
+            return Err(SolveError::LegCount {
+                found: input.legs.len(),
+                expected: n,
+            });
         }
         let mut lengths = [0.0f32; MAX_BLEND_CLIPS];
         for (i, c) in input.clips.iter().enumerate().take(MAX_BLEND_CLIPS) {
             if c.foot_count() != n {
-                return Err(SolveError::FootCount { clip: i, found: c.foot_count(), expected: n });
+                return Err(SolveError::FootCount {
+                    clip: i,
+                    found: c.foot_count(),
+                    expected: n,
+                });
             }
             lengths[i] = c.length();
         }
-        let group = SyncGroup::new(&lengths[..input.clips.len().min(MAX_BLEND_CLIPS)], input.weights)?;
+        let group = SyncGroup::new(
+            &lengths[..input.clips.len().min(MAX_BLEND_CLIPS)],
+            input.weights,
+        )?;
         let clip_count = group.len();
         // Each clip's time, and each foot's remaining swing in every clip's own time.
         let mut remaining = [group.unmix(0.0); MAX_FEET];
         let times: PerClip = match input.times {
             ClipTimes::PerClip(t) => {
                 if t.len() != clip_count {
-                    return Err(SolveError::TimesCount { found: t.len(), expected: clip_count });
+                    return Err(SolveError::TimesCount {
+                        found: t.len(),
+                        expected: clip_count,
+                    });
                 }
                 let mut wrapped = [0.0f32; MAX_BLEND_CLIPS];
                 for (i, c) in input.clips.iter().enumerate() {
@@ -357,9 +383,15 @@ impl FootIk {
                 }
                 times
             }
-            ClipTimes::Blended { current_anim_time, up_to_down } => {
+            ClipTimes::Blended {
+                current_anim_time,
+                up_to_down,
+            } => {
                 if up_to_down.len() != n {
-                    return Err(SolveError::TimesCount { found: up_to_down.len(), expected: n });
+                    return Err(SolveError::TimesCount {
+                        found: up_to_down.len(),
+                        expected: n,
+                    });
                 }
                 for (f, r) in remaining.iter_mut().enumerate().take(n) {
                     *r = group.unmix(up_to_down[f]);
@@ -379,6 +411,7 @@ impl FootIk {
         }
 
         // Lift-offs, landings and swing progress.
+        #[allow(clippy::needless_range_loop)] // indexes per-foot arrays and `self` together
         for f in 0..n {
             // Real seconds to landing: followers play at the leader's progress, so a clip's own
             // remaining time r_i lasts r_i·T_L/T_i; averaged over the clips in a swing.
@@ -387,7 +420,16 @@ impl FootIk {
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
             if swinging && !was {
-                self.lift(f, input, &group, &times, &remaining[f], &raw, terrain, config);
+                self.lift(
+                    f,
+                    input,
+                    &group,
+                    &times,
+                    &remaining[f],
+                    &raw,
+                    terrain,
+                    config,
+                );
             } else if !swinging && was {
                 self.land(f, input, &raw, terrain, config);
             }
@@ -410,12 +452,18 @@ impl FootIk {
             let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
                 (Some(plan), true) => {
                     let toe = root + rot * input.legs[f].toe;
-                    (plan.ankle_at(raw[f], toe, root.y, foot.progress, fh), plan.tilt_at(foot.progress))
+                    (
+                        plan.ankle_at(raw[f], toe, root.y, foot.progress, fh),
+                        plan.tilt_at(foot.progress),
+                    )
                 }
                 _ => {
                     let tilt = ground_tilt(foot.ground_normal, MAX_TILT);
                     let normal = tilt * Vec3::Y;
-                    (raw[f] + Vec3::Y * (foot.ground - root.y) + (normal - Vec3::Y) * fh, tilt)
+                    (
+                        raw[f] + Vec3::Y * (foot.ground - root.y) + (normal - Vec3::Y) * fh,
+                        tilt,
+                    )
                 }
             };
             t.ankle_world = ankle;
@@ -425,7 +473,8 @@ impl FootIk {
         }
         if let Some(d) = self.pelvis.driver {
             let u = self.feet[d].progress;
-            self.pelvis.current = self.pelvis.from + (self.pelvis.to - self.pelvis.from) * smootherstep(u);
+            self.pelvis.current =
+                self.pelvis.from + (self.pelvis.to - self.pelvis.from) * smootherstep(u);
             if !self.feet[d].in_swing {
                 self.pelvis.current = self.pelvis.to;
                 self.pelvis.driver = None;
@@ -435,25 +484,58 @@ impl FootIk {
 
         // Blend weights (SPEC §5), all frame-rate independent.
         let dt = input.dt;
-        self.idle_alpha = settle(approach(self.idle_alpha, f32::from(input.moving), config.idle_move_interp_speed, dt), f32::from(input.moving));
+        self.idle_alpha = settle(
+            approach(
+                self.idle_alpha,
+                f32::from(input.moving),
+                config.idle_move_interp_speed,
+                dt,
+            ),
+            f32::from(input.moving),
+        );
         let running = input.run_weight >= 0.5;
         if self.was_running.is_some_and(|w| w != running) {
             self.transition_timer = config.max_trans_time;
         }
         self.was_running = Some(running);
         self.transition_timer = (self.transition_timer - dt).max(0.0);
-        let trans_target = if self.transition_timer > 0.0 { 0.0 } else { 1.0 };
-        self.transition_alpha = settle(approach(self.transition_alpha, trans_target, config.transition_interp_speed, dt), trans_target);
-        let on_slope = self.feet[..n].iter().any(|f| !f.in_swing && f.ground_normal.y < SLOPE_COS);
+        let trans_target = if self.transition_timer > 0.0 {
+            0.0
+        } else {
+            1.0
+        };
+        self.transition_alpha = settle(
+            approach(
+                self.transition_alpha,
+                trans_target,
+                config.transition_interp_speed,
+                dt,
+            ),
+            trans_target,
+        );
+        let on_slope = self.feet[..n]
+            .iter()
+            .any(|f| !f.in_swing && f.ground_normal.y < SLOPE_COS);
         let slope_target = if running && on_slope { 0.0 } else { 1.0 };
-        self.slope_alpha = settle(approach(self.slope_alpha, slope_target, config.feet_interp_speed, dt), slope_target);
-        let global = if config.is_apply_predict_ik { self.idle_alpha * self.transition_alpha * self.slope_alpha } else { 0.0 };
+        self.slope_alpha = settle(
+            approach(self.slope_alpha, slope_target, config.feet_interp_speed, dt),
+            slope_target,
+        );
+        let global = if config.is_apply_predict_ik {
+            self.idle_alpha * self.transition_alpha * self.slope_alpha
+        } else {
+            0.0
+        };
         let mut alphas = [0.0f32; MAX_FEET];
         let mut pelvis_alpha = global;
+        #[allow(clippy::needless_range_loop)] // indexes per-foot arrays and `self` together
         for f in 0..n {
             let target = if self.feet[f].valid { 1.0 } else { 0.0 };
             let foot = &mut self.feet[f];
-            foot.reject_alpha = settle(approach(foot.reject_alpha, target, config.feet_interp_speed, dt), target);
+            foot.reject_alpha = settle(
+                approach(foot.reject_alpha, target, config.feet_interp_speed, dt),
+                target,
+            );
             alphas[f] = global * foot.reject_alpha;
             pelvis_alpha = pelvis_alpha.min(global * foot.reject_alpha);
         }
@@ -462,7 +544,8 @@ impl FootIk {
         // later hand-over starts where the feet are.
         let need_reactive = alphas[..n].iter().any(|&a| a < 1.0) || pelvis_alpha < 1.0;
         let reactive = if need_reactive {
-            self.reactive.update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?
+            self.reactive
+                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?
         } else {
             self.reactive.follow(&predictive);
             self.reactive.targets_for(&raw[..n])
@@ -476,7 +559,9 @@ impl FootIk {
             t.tilt = r.tilt.slerp(p.tilt, a);
             t.alpha = 1.0;
         }
-        targets.pelvis_offset = reactive.pelvis_offset.lerp(predictive.pelvis_offset, pelvis_alpha);
+        targets.pelvis_offset = reactive
+            .pelvis_offset
+            .lerp(predictive.pelvis_offset, pelvis_alpha);
 
         let out = &mut self.output;
         out.targets = targets;
@@ -498,6 +583,7 @@ impl FootIk {
         config: &PredictConfig,
     ) -> Result<(), SolveError> {
         let root = input.root_position;
+        #[allow(clippy::needless_range_loop)] // indexes per-foot arrays and `self` together
         for f in 0..self.count {
             let toe = root + input.root_rotation * input.legs[f].toe;
             // The animated foot may be mid-swing: look for ground under it at root height.
@@ -536,7 +622,17 @@ impl FootIk {
         let yaw = foot_yaw(ankle, toe, 0.0);
         self.queries += 1;
         let mut trace = LandingTrace::default();
-        let found = find_landing(terrain, &LandingQuery { ankle_world: ankle, toe_world: toe, yaw }, config, &mut trace).ok();
+        let found = find_landing(
+            terrain,
+            &LandingQuery {
+                ankle_world: ankle,
+                toe_world: toe,
+                yaw,
+            },
+            config,
+            &mut trace,
+        )
+        .ok();
         self.output.debug[foot].landing = trace;
         found
     }
@@ -581,33 +677,49 @@ impl FootIk {
         debug.plan = None;
         debug.rejection = None;
         self.queries += 1;
-        let result = find_landing(terrain, &LandingQuery { ankle_world: ankle_w, toe_world: toe_w, yaw }, config, &mut debug.landing)
-            .and_then(|landing| {
-                // The path runs between foot-box centres (midway from ankle to toe): from the
-                // planted foot to the predicted landing.
-                let toe_now = input.root_position + input.root_rotation * input.legs[f].toe;
-                let start = (raw[f] + toe_now) * 0.5;
-                let end = landing.ankle_target + (toe_w - ankle_w) * 0.5;
-                self.queries += 1;
-                profile_swing(terrain, start, foot_ground, end, landing.sole_height, yaw, config, &mut debug.profile)?;
-                let d = end - start;
-                let flat = glam::Vec2::new(d.x, d.z);
-                Ok(SwingPlan {
-                    start,
-                    direction: flat.normalize_or_zero(),
-                    distance: flat.length(),
-                    start_sole: foot_ground,
-                    end_sole: landing.sole_height,
-                    landing: landing.ankle_target,
-                    duration: r,
-                    hull: debug.profile.hull,
-                    start_tilt: ground_tilt(start_normal, MAX_TILT),
-                    end_tilt: ground_tilt(landing.normal, MAX_TILT),
-                    clearance: SWING_CLEARANCE,
-                    spacing: debug.profile.spacing,
-                    foot_half: super::landing::foot_box_half_extents(config),
-                })
-            });
+        let result = find_landing(
+            terrain,
+            &LandingQuery {
+                ankle_world: ankle_w,
+                toe_world: toe_w,
+                yaw,
+            },
+            config,
+            &mut debug.landing,
+        )
+        .and_then(|landing| {
+            // The path runs between foot-box centres (midway from ankle to toe): from the
+            // planted foot to the predicted landing.
+            let toe_now = input.root_position + input.root_rotation * input.legs[f].toe;
+            let start = (raw[f] + toe_now) * 0.5;
+            let end = landing.ankle_target + (toe_w - ankle_w) * 0.5;
+            self.queries += 1;
+            let ends = SwingEnds {
+                start,
+                start_sole: foot_ground,
+                end,
+                end_sole: landing.sole_height,
+                yaw,
+            };
+            profile_swing(terrain, &ends, config, &mut debug.profile)?;
+            let d = end - start;
+            let flat = glam::Vec2::new(d.x, d.z);
+            Ok(SwingPlan {
+                start,
+                direction: flat.normalize_or_zero(),
+                distance: flat.length(),
+                start_sole: foot_ground,
+                end_sole: landing.sole_height,
+                landing: landing.ankle_target,
+                duration: r,
+                hull: debug.profile.hull,
+                start_tilt: ground_tilt(start_normal, MAX_TILT),
+                end_tilt: ground_tilt(landing.normal, MAX_TILT),
+                clearance: SWING_CLEARANCE,
+                spacing: debug.profile.spacing,
+                foot_half: super::landing::foot_box_half_extents(config),
+            })
+        });
         let foot = &mut self.feet[f];
         foot.lift_remaining = r;
         match result {
@@ -630,7 +742,9 @@ impl FootIk {
                     }
                 }
                 let offset = lowest - root_land;
-                let gait_scale = config.max_pelvis_scale + (config.min_pelvis_scale - config.max_pelvis_scale) * input.run_weight.clamp(0.0, 1.0);
+                let gait_scale = config.max_pelvis_scale
+                    + (config.min_pelvis_scale - config.max_pelvis_scale)
+                        * input.run_weight.clamp(0.0, 1.0);
                 let k = (offset.abs() / config.vertical_trace_height).clamp(0.0, 1.0);
                 let scale = 1.0 + (gait_scale - 1.0) * k;
                 self.pelvis.from = self.pelvis.current;
@@ -663,7 +777,11 @@ impl FootIk {
                 // After a rejection the foot lands where reactive IK put it: find that ground so
                 // prediction can take over again.
                 let toe = input.root_position + input.root_rotation * input.legs[f].toe;
-                let ankle = Vec3::new(raw[f].x, input.root_position.y + config.foot_height_modify, raw[f].z);
+                let ankle = Vec3::new(
+                    raw[f].x,
+                    input.root_position.y + config.foot_height_modify,
+                    raw[f].z,
+                );
                 if let Some(l) = self.stance_ground(ankle, toe, terrain, config, f) {
                     let foot = &mut self.feet[f];
                     foot.ground = l.sole_height;
@@ -708,7 +826,10 @@ fn predict_root(input: &FrameInput<'_>, r: f32) -> (Vec3, Quat) {
         // ∫₀ʳ R_y(w·t)·v dt for the horizontal velocity.
         flat * (sin(angle) / w) + Vec3::Y.cross(flat) * ((1.0 - cos(angle)) / w)
     };
-    (input.root_position + displacement + Vec3::Y * (v.y * r), rot)
+    (
+        input.root_position + displacement + Vec3::Y * (v.y * r),
+        rot,
+    )
 }
 
 fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
@@ -731,15 +852,22 @@ fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
         return Err(SolveError::BadInput("run_weight"));
     }
     for leg in input.legs {
-        if !(leg.hip.is_finite() && leg.knee.is_finite() && leg.ankle.is_finite() && leg.toe.is_finite()) {
+        if !(leg.hip.is_finite()
+            && leg.knee.is_finite()
+            && leg.ankle.is_finite()
+            && leg.toe.is_finite())
+        {
             return Err(SolveError::BadInput("legs"));
         }
     }
     match input.times {
-        ClipTimes::PerClip(t) if t.iter().any(|v| !v.is_finite()) => Err(SolveError::BadInput("times")),
-        ClipTimes::Blended { current_anim_time, up_to_down }
-            if !current_anim_time.is_finite() || up_to_down.iter().any(|v| !v.is_finite()) =>
-        {
+        ClipTimes::PerClip(t) if t.iter().any(|v| !v.is_finite()) => {
+            Err(SolveError::BadInput("times"))
+        }
+        ClipTimes::Blended {
+            current_anim_time,
+            up_to_down,
+        } if !current_anim_time.is_finite() || up_to_down.iter().any(|v| !v.is_finite()) => {
             Err(SolveError::BadInput("times"))
         }
         _ => Ok(()),

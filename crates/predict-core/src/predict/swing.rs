@@ -44,11 +44,19 @@ impl SwingPlan {
     /// (`foot_height` below the ankle) stays on or above the hull where the foot box is, plus the
     /// clearance.
     #[must_use]
-    pub fn ankle_at(&self, raw_ankle: Vec3, raw_toe: Vec3, root_height: f32, u: f32, foot_height: f32) -> Vec3 {
+    pub fn ankle_at(
+        &self,
+        raw_ankle: Vec3,
+        raw_toe: Vec3,
+        root_height: f32,
+        u: f32,
+        foot_height: f32,
+    ) -> Vec3 {
         let ground = self.start_sole + (self.end_sole - self.start_sole) * smootherstep(u);
         // The ankle stands `foot_height` above the sole along the ground normal.
         let normal = self.tilt_at(u) * Vec3::Y;
-        let mut target = raw_ankle + Vec3::Y * (ground - root_height) + (normal - Vec3::Y) * foot_height;
+        let mut target =
+            raw_ankle + Vec3::Y * (ground - root_height) + (normal - Vec3::Y) * foot_height;
         let centre = (raw_ankle + raw_toe) * 0.5;
         let along = Vec2::new(centre.x - self.start.x, centre.z - self.start.z).dot(self.direction);
         let s = along.clamp(0.0, self.distance);
@@ -58,7 +66,11 @@ impl SwingPlan {
             // The foot box's lowest corner (it tilts with the ground) must clear the path.
             let d = raw_toe - raw_ankle;
             let flat = Vec2::new(d.x, d.z);
-            let yaw = if flat.length_squared() > 1e-10 { crate::math::atan2(flat.x, flat.y) } else { 0.0 };
+            let yaw = if flat.length_squared() > 1e-10 {
+                crate::math::atan2(flat.x, flat.y)
+            } else {
+                0.0
+            };
             let rotation = self.tilt_at(u) * Quat::from_rotation_y(yaw);
             let reach = flat.length() * 0.5;
             let (back, front) = (reach - self.foot_half.z, reach + self.foot_half.z);

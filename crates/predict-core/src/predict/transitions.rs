@@ -45,20 +45,38 @@ impl SwingProfile {
     }
 }
 
+/// Where a swing starts and ends: foot-box centres, world space, with the ground under each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SwingEnds {
+    /// Foot-box centre at lift-off.
+    pub start: Vec3,
+    /// Ground (sole) height under the foot at lift-off.
+    pub start_sole: f32,
+    /// Foot-box centre at the landing.
+    pub end: Vec3,
+    /// Ground (sole) height at the landing.
+    pub end_sole: f32,
+    /// Foot yaw of the transition boxes, radians.
+    pub yaw: f32,
+}
+
 /// Sweeps foot boxes down at every `transition_sub_section_length` between the swing's start
 /// (ground height `start_sole` under `start`) and its landing, rejects the swing if the ground
 /// rises more than `transition_height_threshold` above the higher endpoint, and filters the rest
 /// into the upper hull.
 pub fn profile_swing<T: Terrain + ?Sized>(
     terrain: &T,
-    start: Vec3,
-    start_sole: f32,
-    end: Vec3,
-    end_sole: f32,
-    yaw: f32,
+    ends: &SwingEnds,
     config: &PredictConfig,
     out: &mut SwingProfile,
 ) -> Result<(), Rejection> {
+    let SwingEnds {
+        start,
+        start_sole,
+        end,
+        end_sole,
+        yaw,
+    } = *ends;
     *out = SwingProfile::default();
     let flat = Vec2::new(end.x - start.x, end.z - start.z);
     let distance = flat.length();
@@ -90,24 +108,38 @@ pub fn profile_swing<T: Terrain + ?Sized>(
         };
         out.query = Some(query);
         let mut hits: [Option<SweepHit>; MAX_TRANSITIONS] = [None; MAX_TRANSITIONS];
-        terrain.profile(&query, &mut hits).map_err(|_| Rejection::Query)?;
+        terrain
+            .profile(&query, &mut hits)
+            .map_err(|_| Rejection::Query)?;
         for (k, hit) in hits.iter().enumerate().take(count) {
             let progress = distance * (k + 1) as f32 / (count + 1) as f32;
             let point = match hit {
                 Some(h) if h.status == HitStatus::StartInside => {
                     // Ground above the sweep's start: higher than anything the foot can clear.
-                    return Err(Rejection::TransitionTooHigh { progress, height: bottom - top_end });
+                    return Err(Rejection::TransitionTooHigh {
+                        progress,
+                        height: bottom - top_end,
+                    });
                 }
-                Some(h) if h.status == HitStatus::Clear => {
-                    TransitionPoint { progress, height: bottom - h.time_of_impact, hit: true }
-                }
-                _ => TransitionPoint { progress, height: 0.0, hit: false },
+                Some(h) if h.status == HitStatus::Clear => TransitionPoint {
+                    progress,
+                    height: bottom - h.time_of_impact,
+                    hit: true,
+                },
+                _ => TransitionPoint {
+                    progress,
+                    height: 0.0,
+                    hit: false,
+                },
             };
             out.points[k] = point;
             out.count = k + 1;
             if point.hit {
                 if point.height - top_end > config.transition_height_threshold {
-                    return Err(Rejection::TransitionTooHigh { progress, height: point.height - top_end });
+                    return Err(Rejection::TransitionTooHigh {
+                        progress,
+                        height: point.height - top_end,
+                    });
                 }
                 pts[n] = Vec2::new(progress, point.height);
                 n += 1;

@@ -114,23 +114,40 @@ impl ReactiveFootIk {
         let n = self.count.min(ankles_world.len());
         for (i, &ankle) in ankles_world.iter().enumerate().take(n) {
             let floor = Vec3::new(ankle.x, root_height, ankle.z);
-            let ray = Ray::new(floor + Vec3::Y * config.trace_above, Vec3::NEG_Y, config.trace_above + config.trace_below);
+            let ray = Ray::new(
+                floor + Vec3::Y * config.trace_above,
+                Vec3::NEG_Y,
+                config.trace_above + config.trace_below,
+            );
             self.traces += 1;
             let (target, tilt) = match terrain.cast_ray(&ray)? {
                 Some(hit) if !hit.back_face => {
-                    let target = (hit.point + hit.normal * config.foot_height) - (floor + Vec3::Y * config.foot_height);
+                    let target = (hit.point + hit.normal * config.foot_height)
+                        - (floor + Vec3::Y * config.foot_height);
                     (target, ground_tilt(hit.normal, config.max_tilt))
                 }
                 _ => (Vec3::ZERO, Quat::IDENTITY),
             };
             self.targets[i] = target;
-            let speed = if self.offsets[i].y > target.y { config.interp_down } else { config.interp_up };
+            let speed = if self.offsets[i].y > target.y {
+                config.interp_down
+            } else {
+                config.interp_up
+            };
             self.offsets[i] = vinterp_to(self.offsets[i], target, dt, speed);
             self.tilts[i] = self.tilts[i].slerp(tilt, (dt * config.rotation_speed).clamp(0.0, 1.0));
         }
         // The pelvis follows the lower foot's target (ALS `SetPelvisIKOffset`).
-        let lowest = self.targets[..n].iter().copied().reduce(|a, b| if b.y < a.y { b } else { a }).unwrap_or(Vec3::ZERO);
-        let speed = if lowest.y > self.pelvis.y { config.pelvis_up } else { config.pelvis_down };
+        let lowest = self.targets[..n]
+            .iter()
+            .copied()
+            .reduce(|a, b| if b.y < a.y { b } else { a })
+            .unwrap_or(Vec3::ZERO);
+        let speed = if lowest.y > self.pelvis.y {
+            config.pelvis_up
+        } else {
+            config.pelvis_down
+        };
         self.pelvis = vinterp_to(self.pelvis, lowest, dt, speed);
         Ok(self.targets_for(ankles_world))
     }
@@ -187,7 +204,15 @@ mod tests {
     fn reactive_flat_ground_gives_zero_offset() {
         let t = step_terrain();
         let mut r = ReactiveFootIk::new(2);
-        let out = r.update(1.0 / 60.0, 0.0, &[Vec3::new(0.1, 0.1, 0.0), Vec3::new(-0.1, 0.1, 0.0)], &t, &ReactiveConfig::default()).unwrap();
+        let out = r
+            .update(
+                1.0 / 60.0,
+                0.0,
+                &[Vec3::new(0.1, 0.1, 0.0), Vec3::new(-0.1, 0.1, 0.0)],
+                &t,
+                &ReactiveConfig::default(),
+            )
+            .unwrap();
         assert!(out.feet().iter().all(|f| f.offset_world.length() < 1e-6));
         assert_eq!(r.trace_count(), 2);
     }

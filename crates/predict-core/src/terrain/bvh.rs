@@ -580,7 +580,9 @@ impl Terrain for TriangleTerrain {
                         continue;
                     }
                     let mut changed = false;
-                    for b in (i0.ceil() as usize)..=(i1.floor().min((n - 1) as f32) as usize) {
+                    for b in (crate::math::ceil(i0) as usize)
+                        ..=(crate::math::floor(i1).min((n - 1) as f32) as usize)
+                    {
                         let t = local.map(|p| p - offsets[b]);
                         if let Some(h) = super::narrow::sweep_down_local(&t, half, limits[b])
                             && best[b].is_none_or(|(old, _)| h.toi < old.toi)
