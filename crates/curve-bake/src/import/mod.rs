@@ -1,0 +1,3 @@
+//! Importers: each gives joint world positions per sample time.
+
+pub mod bvh;

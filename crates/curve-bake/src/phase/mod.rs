@@ -1,0 +1,131 @@
+//! Foot phases detected from the motion: when each foot lifts and lands.
+//!
+//! A foot is **planted** in a frame when its heel (ankle joint) or its toe is low and slow:
+//! within `height` metres of that joint's lowest height over the take and moving slower than
+//! `speed` m/s horizontally (world space). Short flickers are cleaned up: gaps in a contact
+//! shorter than `min_gap` seconds are closed, then swings shorter than `min_swing` seconds are
+//! dropped. A swing is a maximal run of frames with no contact that starts and ends inside the
+//! take, so a non-looping take gets every step it contains.
+
+use glam::Vec3;
+
+/// Detection thresholds; the defaults suit human walks and runs captured at 30 fps and more.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactThresholds {
+    /// Height above the joint's lowest height that still counts as on the ground, metres.
+    pub height: f32,
+    /// Horizontal speed below which a low joint counts as planted, m/s.
+    pub speed: f32,
+    /// Contact gaps shorter than this are closed, seconds.
+    pub min_gap: f32,
+    /// Swings shorter than this are ignored, seconds.
+    pub min_swing: f32,
+}
+
+impl Default for ContactThresholds {
+    fn default() -> Self {
+        Self {
+            height: 0.05,
+            speed: 0.7,
+            min_gap: 0.07,
+            min_swing: 0.12,
+        }
+    }
+}
+
+/// One detected swing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DetectedSwing {
+    /// Lift-off time, seconds.
+    pub lift_off: f32,
+    /// Landing time, seconds.
+    pub landing: f32,
+}
+
+/// What detection found, per foot.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PhaseReport {
+    /// Swings per foot, in time order.
+    pub swings: Vec<Vec<DetectedSwing>>,
+}
+
+/// Contact flags of one foot from its ankle and toe world positions, `dt` seconds apart.
+#[must_use]
+pub fn contacts(ankle: &[Vec3], toe: &[Vec3], dt: f32, t: &ContactThresholds) -> Vec<bool> {
+    let low = |p: &[Vec3]| p.iter().map(|v| v.y).fold(f32::INFINITY, f32::min);
+    let (la, lt) = (low(ankle), low(toe));
+    let speed = |p: &[Vec3], i: usize| {
+        let (a, b) = if i == 0 {
+            (p[0], p[1.min(p.len() - 1)])
+        } else {
+            (p[i - 1], p[i])
+        };
+        Vec3::new(b.x - a.x, 0.0, b.z - a.z).length() / dt
+    };
+    let mut c: Vec<bool> = (0..ankle.len())
+        .map(|i| {
+            let heel = ankle[i].y - la < t.height && speed(ankle, i) < t.speed;
+            let ball = toe[i].y - lt < t.height && speed(toe, i) < t.speed;
+            heel || ball
+        })
+        .collect();
+    // Close short gaps in a contact.
+    let gap = (t.min_gap / dt).round() as usize;
+    let mut i = 0;
+    while i < c.len() {
+        if !c[i] {
+            let start = i;
+            while i < c.len() && !c[i] {
+                i += 1;
+            }
+            if start > 0 && i < c.len() && i - start <= gap {
+                c[start..i].fill(true);
+            }
+        } else {
+            i += 1;
+        }
+    }
+    c
+}
+
+/// Swings (lift-off and landing times) from contact flags; only swings that start and end
+/// inside the take and last at least `min_swing`.
+#[must_use]
+pub fn swings(contact: &[bool], dt: f32, min_swing: f32) -> Vec<DetectedSwing> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < contact.len() {
+        if contact[i] {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < contact.len() && !contact[i] {
+            i += 1;
+        }
+        if start > 0 && i < contact.len() {
+            // Lift-off at the last planted frame, landing at the first planted one.
+            let s = DetectedSwing {
+                lift_off: (start - 1) as f32 * dt,
+                landing: i as f32 * dt,
+            };
+            if s.landing - s.lift_off >= min_swing {
+                out.push(s);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn swings_between_contacts_only() {
+        let c = [true, true, false, false, false, true, true, false, false];
+        let s = swings(&c, 0.1, 0.1);
+        assert_eq!(s.len(), 1);
+        assert!((s[0].lift_off - 0.1).abs() < 1e-6 && (s[0].landing - 0.5).abs() < 1e-6);
+    }
+}
