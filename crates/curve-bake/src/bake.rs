@@ -43,6 +43,21 @@ pub struct Baked {
     pub lowest_toe: Vec<f32>,
     /// Joint names of the source.
     pub joints: Vec<String>,
+    /// The legs as measured over the take.
+    pub legs: LegMeasures,
+}
+
+/// Leg proportions measured from a take (means over its frames), metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegMeasures {
+    /// Height of the upper-leg joints above the floor.
+    pub hip_height: f32,
+    /// Half the distance between the two upper-leg joints.
+    pub hip_half_width: f32,
+    /// Upper-leg joint to knee.
+    pub thigh: f32,
+    /// Knee to ankle.
+    pub shin: f32,
 }
 
 /// Gait and direction from a file or clip name: `walk`, `run`, `dash`/`sprint`; `back`,
@@ -100,6 +115,14 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
     let root_at = |p: &[(Vec3, Quat)]| {
         let h = p[bones.pelvis].0;
         Vec3::new(h.x, 0.0, h.z)
+    };
+    let n = poses.len() as f32;
+    let mean = |f: &dyn Fn(&[(Vec3, Quat)]) -> f32| poses.iter().map(|p| f(p)).sum::<f32>() / n;
+    let legs = LegMeasures {
+        hip_height: mean(&|p| (p[bones.feet[0].hip].0.y + p[bones.feet[1].hip].0.y) * 0.5),
+        hip_half_width: mean(&|p| p[bones.feet[0].hip].0.distance(p[bones.feet[1].hip].0) * 0.5),
+        thigh: mean(&|p| p[bones.feet[0].hip].0.distance(p[bones.feet[0].knee].0)),
+        shin: mean(&|p| p[bones.feet[0].knee].0.distance(p[bones.feet[0].ankle].0)),
     };
     let stem = path
         .file_stem()
@@ -187,6 +210,7 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         lowest_ankle,
         lowest_toe,
         joints: names.iter().map(|s| (*s).to_string()).collect(),
+        legs,
     })
 }
 

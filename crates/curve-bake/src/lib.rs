@@ -25,7 +25,7 @@ pub mod phase;
 
 use std::path::PathBuf;
 
-pub use bake::{BakeOptions, Baked, bake_bvh, classify, read_clip, write_clip};
+pub use bake::{BakeOptions, Baked, LegMeasures, bake_bvh, classify, read_clip, write_clip};
 pub use bones::{BoneMap, FootBones};
 pub use phase::{ContactThresholds, PhaseReport};
 

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use predict_core::config::PredictConfig;
 use predict_eval::metrics::{Metrics, measure};
 use predict_eval::scenes::{self, Scene};
-use predict_eval::sim::{Character, Mode, Schedule, simulate};
+use predict_eval::sim::{Character, Mode, Schedule, Take, simulate, simulate_take};
 
 const HELP: &str = "\
 predict-eval: predictive versus reactive foot IK on generated scenarios
@@ -21,6 +21,9 @@ OPTIONS:
     --duration SECONDS  simulated time per run (default: what keeps the character on the path)
     --json PATH         also write every run as one JSON document
     --markdown          print the table as Markdown (as in BENCHMARKS.md)
+    --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
+                        generated biped (repeatable); each take plays once over each scene
+                        (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
     --list              list the scenarios and exit
     -h, --help          this help
 ";
@@ -32,6 +35,7 @@ struct Args {
     json: Option<PathBuf>,
     list: bool,
     markdown: bool,
+    takes: Vec<PathBuf>,
 }
 
 fn parse() -> Result<Option<Args>, String> {
@@ -42,6 +46,7 @@ fn parse() -> Result<Option<Args>, String> {
         json: None,
         list: false,
         markdown: false,
+        takes: Vec::new(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -78,6 +83,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--json" => a.json = Some(PathBuf::from(value("--json")?)),
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
+            "--take" => a.takes.push(PathBuf::from(value("--take")?)),
             other => return Err(format!("unknown argument `{other}` (see --help)")),
         }
     }
@@ -132,6 +138,9 @@ fn main() -> ExitCode {
             println!("{} ({})", s.name, sch.name());
         }
         return ExitCode::SUCCESS;
+    }
+    if !args.takes.is_empty() {
+        return run_takes(&args, &all);
     }
     let chosen: Vec<_> = all
         .iter()
@@ -284,4 +293,77 @@ fn print_markdown_row(name: &str, fps: u32, mode: Mode, m: &Metrics, queries: u6
         opt(m.reaction_lead_ms, 0),
         m.over_reach_frames
     );
+}
+
+/// The real-data mode: every `--take` over the chosen (or default) scenes, both modes.
+fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
+    const DEFAULT: [&str; 5] = [
+        "flat",
+        "stairs_up_15cm",
+        "stairs_down_15cm",
+        "bumps_5cm_60cm_seed2",
+        "box_20cm_at_337cm",
+    ];
+    let scenes: Vec<&Scene> = all
+        .iter()
+        .map(|(s, _)| s)
+        .filter(|s| {
+            if args.scenarios.is_empty() {
+                DEFAULT.contains(&s.name.as_str())
+            } else {
+                args.scenarios.iter().any(|n| s.name.contains(n.as_str()))
+            }
+        })
+        .collect();
+    let config = PredictConfig::default();
+    if args.markdown {
+        println!(
+            "| take | scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |"
+        );
+        println!("|{}", "---|".repeat(15));
+    }
+    for path in &args.takes {
+        let take = match Take::from_bvh(path) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        for scene in &scenes {
+            let terrain = match scene.terrain() {
+                Ok(t) => t,
+                Err(e) => {
+                    eprintln!("error: scenario {}: {e}", scene.name);
+                    return ExitCode::FAILURE;
+                }
+            };
+            for &fps in &args.fps {
+                for mode in [Mode::Reactive, Mode::Predictive] {
+                    let run = match simulate_take(&terrain, &take, mode, fps, &config) {
+                        Ok(r) => r,
+                        Err(e) => {
+                            eprintln!("error: take {} on {}: {e}", take.name, scene.name);
+                            return ExitCode::FAILURE;
+                        }
+                    };
+                    let m = measure(&run, &terrain, &config);
+                    if args.markdown {
+                        print!("| {} ", take.name);
+                        print_markdown_row(
+                            &scene.name,
+                            fps,
+                            mode,
+                            &m,
+                            run.prediction_queries + run.reactive_traces,
+                        );
+                    } else {
+                        print!("{:<24} ", take.name);
+                        print_row(&scene.name, fps, mode, &m);
+                    }
+                }
+            }
+        }
+    }
+    ExitCode::SUCCESS
 }

@@ -332,46 +332,172 @@ pub fn simulate(
             moving: m > 0.05,
         };
         let output = ik.update(&input, terrain, &config)?;
-        let targets = output.targets;
-        let mut frame = Frame {
-            time: t,
-            root,
-            pelvis: root.y + rig.hip_height + targets.pelvis_offset.y,
-            ..Frame::default()
-        };
-        for side in 0..2 {
-            let debug = &output.debug[side];
-            if debug.in_swing {
-                if debug.swing_progress == 0.0 || predicted[side].is_none() {
-                    predicted[side] = if mode == Mode::Predictive {
-                        debug.plan.map(|p| p.landing)
-                    } else {
-                        None
-                    };
-                }
-            } else {
-                predicted[side] = None;
-            }
-            let leg = legs[side];
-            let hip = root + leg.hip + targets.pelvis_offset;
-            let bone = TwoBone {
-                hip,
-                knee: root + leg.knee + targets.pelvis_offset,
-                ankle: root + leg.ankle + targets.pelvis_offset,
-            };
-            let solved = solve_two_bone(&bone, targets.feet()[side].ankle_world, Vec3::Z, 0.999);
-            frame.feet[side] = FootFrame {
-                raw_ankle: root + leg.ankle,
-                ankle: solved.ankle,
-                toe: root + leg.toe,
-                hip,
-                tilt: targets.feet()[side].tilt,
-                in_swing: debug.in_swing,
-                over_reach: solved.over_reach,
-                predicted_landing: predicted[side],
-            };
-        }
+        let frame = record(t, root, rig.hip_height, &legs, output, mode, &mut predicted);
         out.push(frame);
+    }
+    Ok(Run {
+        fps,
+        frames: out,
+        prediction_queries: ik.prediction_queries(),
+        reactive_traces: ik.reactive_traces(),
+    })
+}
+
+/// One solved frame as the metrics see it: legs solved by two-bone IK onto the targets, the
+/// pelvis offset applied, and the landing predicted for each swing remembered until touchdown.
+fn record(
+    time: f32,
+    root: Vec3,
+    hip_height: f32,
+    legs: &[LegPose; 2],
+    output: &predict_core::predict::FrameOutput,
+    mode: Mode,
+    predicted: &mut [Option<Vec3>; 2],
+) -> Frame {
+    let targets = output.targets;
+    let mut frame = Frame {
+        time,
+        root,
+        pelvis: root.y + hip_height + targets.pelvis_offset.y,
+        ..Frame::default()
+    };
+    for side in 0..2 {
+        let debug = &output.debug[side];
+        if debug.in_swing {
+            if debug.swing_progress == 0.0 || predicted[side].is_none() {
+                predicted[side] = if mode == Mode::Predictive {
+                    debug.plan.map(|p| p.landing)
+                } else {
+                    None
+                };
+            }
+        } else {
+            predicted[side] = None;
+        }
+        let leg = legs[side];
+        let offset = targets.pelvis_offset;
+        let hip = root + leg.hip + offset;
+        let bone = TwoBone {
+            hip,
+            knee: root + leg.knee + offset,
+            ankle: root + leg.ankle + offset,
+        };
+        let solved = solve_two_bone(&bone, targets.feet()[side].ankle_world, Vec3::Z, 0.999);
+        frame.feet[side] = FootFrame {
+            raw_ankle: root + leg.ankle,
+            ankle: solved.ankle,
+            toe: root + leg.toe,
+            hip,
+            tilt: targets.feet()[side].tilt,
+            in_swing: debug.in_swing,
+            over_reach: solved.over_reach,
+            predicted_landing: predicted[side],
+        };
+    }
+    frame
+}
+
+/// A baked take (motion capture) and the leg proportions measured from it.
+#[derive(Clone, Debug)]
+pub struct Take {
+    /// Name used in reports.
+    pub name: String,
+    /// The baked, non-looping clip.
+    pub clip: Clip,
+    /// Proportions: hip positions, bone lengths, hip height.
+    pub rig: Rig,
+}
+
+impl Take {
+    /// Bakes a BVH take with `curve-bake` and measures its legs.
+    ///
+    /// # Errors
+    /// The bake's error, naming the file.
+    pub fn from_bvh(path: &std::path::Path) -> Result<Self, curve_bake::BakeError> {
+        let baked = curve_bake::bake_bvh(path, &curve_bake::BakeOptions::default())?;
+        let l = baked.legs;
+        let rig = Rig {
+            hip_height: l.hip_height,
+            hip_half_width: l.hip_half_width,
+            thigh: l.thigh,
+            shin: l.shin,
+            ..Rig::default()
+        };
+        Ok(Self {
+            name: baked.clip.name.clone(),
+            clip: baked.clip,
+            rig,
+        })
+    }
+}
+
+/// Plays a take once from its start, its root travelling at the take's own root velocity from
+/// `z = 0`, over `terrain`.
+///
+/// # Errors
+/// [`SolveError`] if the solver refuses a frame.
+pub fn simulate_take(
+    terrain: &TriangleTerrain,
+    take: &Take,
+    mode: Mode,
+    fps: u32,
+    config: &PredictConfig,
+) -> Result<Run, SolveError> {
+    let config = PredictConfig {
+        is_apply_predict_ik: mode == Mode::Predictive,
+        ..*config
+    };
+    let clip = &take.clip;
+    let clips = [clip];
+    let mut ik = FootIk::new(2);
+    let dt = 1.0 / fps as f32;
+    let frames = (clip.length() * fps as f32).floor() as usize;
+    let velocity = clip.root_velocity;
+    let reach = velocity.length() * clip.length() + 2.0;
+    let profile = RootProfile::new(terrain, -reach, reach);
+    let mut out = Vec::with_capacity(frames);
+    let mut predicted = [None::<Vec3>; 2];
+    for k in 0..frames {
+        let t = k as f32 * dt;
+        let flat = Vec3::new(velocity.x, 0.0, velocity.z) * t;
+        let (root_y, slope) = profile.at(flat.z);
+        let root = Vec3::new(flat.x, root_y, flat.z);
+        let times = [t];
+        let legs = [0, 1].map(|side| {
+            gait::leg_pose(
+                &take.rig,
+                side,
+                clip.ankle_root_space(side, t),
+                clip.toe_root_space(side, t),
+            )
+        });
+        let input = FrameInput {
+            dt: if k == 0 { 0.0 } else { dt },
+            root_position: root,
+            root_rotation: Quat::IDENTITY,
+            root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
+            yaw_rate: 0.0,
+            clips: &clips,
+            weights: &[1.0],
+            times: ClipTimes::PerClip(&times),
+            legs: &legs,
+            run_weight: if clip.gait == predict_core::clip::Gait::Walk {
+                0.0
+            } else {
+                1.0
+            },
+            moving: true,
+        };
+        let output = ik.update(&input, terrain, &config)?;
+        out.push(record(
+            t,
+            root,
+            take.rig.hip_height,
+            &legs,
+            output,
+            mode,
+            &mut predicted,
+        ));
     }
     Ok(Run {
         fps,

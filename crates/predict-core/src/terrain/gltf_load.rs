@@ -126,10 +126,13 @@ impl core::error::Error for GltfTerrainError {
 /// # Errors
 /// [`GltfTerrainError`] naming the file, and for mesh problems the mesh and primitive.
 pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTerrainError> {
-    let (doc, buffers, _) = gltf::import(path).map_err(|e| GltfTerrainError::Read {
+    let read_err = |message: String| GltfTerrainError::Read {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let gltf = gltf::Gltf::open(path).map_err(|e| read_err(e.to_string()))?;
+    let buffers = load_buffers(&gltf, path).map_err(read_err)?;
+    let doc = &gltf.document;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     let mut visit: Vec<(gltf::Node<'_>, Mat4)> =
@@ -147,7 +150,7 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
             .name()
             .map_or_else(|| alloc::format!("#{}", mesh.index()), ToString::to_string);
         for (pi, prim) in mesh.primitives().enumerate() {
-            let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+            let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d[..]));
             let Some(positions) = reader.read_positions() else {
                 return Err(GltfTerrainError::NoPositions {
                     path: path.to_path_buf(),
@@ -222,6 +225,44 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
         });
     }
     Ok((vertices, triangles))
+}
+
+/// The binary data of every buffer: the GLB's own chunk, a data URI, or a file beside the glTF.
+/// (Textures are never read: terrain needs geometry only.)
+fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, String> {
+    use base64::Engine as _;
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    let mut out = Vec::new();
+    for buffer in gltf.buffers() {
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or("the GLB has no binary chunk")?,
+            gltf::buffer::Source::Uri(uri) => {
+                if let Some(rest) = uri.strip_prefix("data:") {
+                    let b64 = rest.split_once(";base64,").map(|(_, d)| d).ok_or_else(|| {
+                        alloc::format!("buffer {}: unsupported data URI", buffer.index())
+                    })?;
+                    base64::engine::general_purpose::STANDARD
+                        .decode(b64)
+                        .map_err(|e| alloc::format!("buffer {}: bad base64: {e}", buffer.index()))?
+                } else {
+                    let file = dir.join(uri);
+                    std::fs::read(&file).map_err(|e| {
+                        alloc::format!("buffer {}: {}: {e}", buffer.index(), file.display())
+                    })?
+                }
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(alloc::format!(
+                "buffer {} holds {} bytes, {} declared",
+                buffer.index(),
+                data.len(),
+                buffer.length()
+            ));
+        }
+        out.push(data);
+    }
+    Ok(out)
 }
 
 /// Loads a glTF file as a [`TriangleTerrain`] (see [`gltf_triangles`]). Degenerate triangles are
