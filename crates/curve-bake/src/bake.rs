@@ -116,13 +116,12 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         let h = p[bones.pelvis].0;
         Vec3::new(h.x, 0.0, h.z)
     };
-    let n = poses.len() as f32;
-    let mean = |f: &dyn Fn(&[(Vec3, Quat)]) -> f32| poses.iter().map(|p| f(p)).sum::<f32>() / n;
+    let (l, r) = (bones.feet[0], bones.feet[1]);
     let legs = LegMeasures {
-        hip_height: mean(&|p| (p[bones.feet[0].hip].0.y + p[bones.feet[1].hip].0.y) * 0.5),
-        hip_half_width: mean(&|p| p[bones.feet[0].hip].0.distance(p[bones.feet[1].hip].0) * 0.5),
-        thigh: mean(&|p| p[bones.feet[0].hip].0.distance(p[bones.feet[0].knee].0)),
-        shin: mean(&|p| p[bones.feet[0].knee].0.distance(p[bones.feet[0].ankle].0)),
+        hip_height: mean(&poses, |p| (p[l.hip].0.y + p[r.hip].0.y) * 0.5),
+        hip_half_width: mean(&poses, |p| p[l.hip].0.distance(p[r.hip].0) * 0.5),
+        thigh: mean(&poses, |p| p[l.hip].0.distance(p[l.knee].0)),
+        shin: mean(&poses, |p| p[l.knee].0.distance(p[l.ankle].0)),
     };
     let stem = path
         .file_stem()
@@ -212,6 +211,14 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         joints: names.iter().map(|s| (*s).to_string()).collect(),
         legs,
     })
+}
+
+/// Joint world transforms of one frame.
+type Pose = [(Vec3, Quat)];
+
+/// The mean of `f` over every frame's pose.
+fn mean(poses: &[Vec<(Vec3, Quat)>], f: impl Fn(&Pose) -> f32) -> f32 {
+    poses.iter().map(|p| f(p)).sum::<f32>() / poses.len().max(1) as f32
 }
 
 /// Writes `clip` as pretty JSON to `path` atomically (a temporary file, then a rename), refusing

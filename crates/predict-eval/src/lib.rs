@@ -8,9 +8,11 @@
 //! - [`gait`]: the procedural biped and its walk, run and idle clips.
 //! - [`scenes`]: terrains for every scenario.
 //! - [`sim`]: the simulation.
+//! - [`export`]: the scenes as `.glb` files (`predict-eval --write-assets assets/terrain`).
 //! - [`metrics`]: penetration, swing collisions, float, skating, pelvis jerk, landing error,
 //!   reaction lead and over-reach.
 
+pub mod export;
 pub mod gait;
 pub mod metrics;
 pub mod scenes;

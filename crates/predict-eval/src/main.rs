@@ -24,6 +24,8 @@ OPTIONS:
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
                         generated biped (repeatable); each take plays once over each scene
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
+    --write-assets DIR  write every scene as DIR/<name>.glb and exit (the committed
+                        assets/terrain/ files are exactly this output)
     --list              list the scenarios and exit
     -h, --help          this help
 ";
@@ -36,6 +38,7 @@ struct Args {
     list: bool,
     markdown: bool,
     takes: Vec<PathBuf>,
+    write_assets: Option<PathBuf>,
 }
 
 fn parse() -> Result<Option<Args>, String> {
@@ -47,6 +50,7 @@ fn parse() -> Result<Option<Args>, String> {
         list: false,
         markdown: false,
         takes: Vec::new(),
+        write_assets: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -84,6 +88,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
+            "--write-assets" => a.write_assets = Some(PathBuf::from(value("--write-assets")?)),
             other => return Err(format!("unknown argument `{other}` (see --help)")),
         }
     }
@@ -138,6 +143,20 @@ fn main() -> ExitCode {
             println!("{} ({})", s.name, sch.name());
         }
         return ExitCode::SUCCESS;
+    }
+    if let Some(dir) = &args.write_assets {
+        return match predict_eval::export::write_scenes(&scenes::all(), dir) {
+            Ok(paths) => {
+                for p in paths {
+                    eprintln!("wrote {}", p.display());
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        };
     }
     if !args.takes.is_empty() {
         return run_takes(&args, &all);

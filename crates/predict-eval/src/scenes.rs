@@ -171,7 +171,7 @@ pub fn bumps(amplitude_cm: u32, wavelength: f32, seed: u64) -> Scene {
         "bumps_{amplitude_cm}cm_{:.0}cm_seed{seed}",
         wavelength * 100.0
     );
-    heightfield(&name, 0.04, move |x, z| {
+    heightfield(&name, 0.05, move |x, z| {
         // Flat run-up so every run starts on level ground.
         let fade = ((z - 0.5) / 1.0).clamp(0.0, 1.0);
         let h: f32 = waves

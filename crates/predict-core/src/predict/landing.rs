@@ -10,9 +10,10 @@ use crate::terrain::{BoxSweep, HitStatus, Ray, SweepHit, Terrain};
 /// Points sampled along the sole to rest the foot on the ground.
 const REST_SAMPLES: usize = 5;
 
-/// How far (metres) a sample may lie below the sole's supporting line for the ground to count as
-/// planar.
-const PLANAR_TOLERANCE: f32 = 0.01;
+/// How far (metres) samples may lie below the sole's supporting line with the ground still fully
+/// planar, and how far past that the foot has fully turned level again. Between the two the
+/// tilt fades, so a landing never flips between tilted and level for a tiny change of input.
+const PLANAR_TOLERANCE: (f32, f32) = (0.005, 0.015);
 
 /// How the foot rests once the box has found the highest ground under its footprint (`sole`):
 /// like a rigid sole on a rocker. The ground along the foot's centre line is sampled from heel to
@@ -76,15 +77,32 @@ fn rest_foot<T: Terrain + ?Sized>(
     // the samples fall away from the supporting line; the foot then stays level on the box's
     // resting height, as the swing's flat-box profile assumes.
     let line = |x: f32| p[i - 1].y + pitch * (x - p[i - 1].x);
-    if pts[..n].iter().any(|q| line(q.x) - q.y > PLANAR_TOLERANCE) || p.len() < 2 {
+    let residual = pts[..n].iter().map(|q| line(q.x) - q.y).fold(0.0, f32::max);
+    let (tol0, tol1) = PLANAR_TOLERANCE;
+    let planar = 1.0 - super::smootherstep((residual - tol0) / (tol1 - tol0));
+    if planar <= 0.0 || p.len() < 2 {
         return (sole, Vec3::Y);
     }
-    let roll = if contact_normal.y > 0.5 {
-        -contact_normal.dot(side) / contact_normal.y
-    } else {
-        0.0
+    // Roll from the ground either side of the ankle (a triangle's own normal would jump between
+    // neighbouring faces).
+    let side_height = |k: f32| {
+        let origin = Vec3::new(a.x, sole + 0.01, a.z) + side * (half.x * k);
+        terrain
+            .cast_ray(&Ray::new(
+                origin,
+                Vec3::NEG_Y,
+                config.vertical_trace_height * 2.0,
+            ))
+            .ok()
+            .flatten()
+            .filter(|h| !h.back_face)
+            .map(|h| h.point.y)
     };
-    let normal = (Vec3::Y - fwd * pitch - side * roll).normalize_or(Vec3::Y);
+    let roll = match (side_height(1.0), side_height(-1.0)) {
+        (Some(l), Some(r)) => (l - r) / (2.0 * half.x),
+        _ => 0.0,
+    };
+    let normal = (Vec3::Y - (fwd * pitch + side * roll) * planar).normalize_or(Vec3::Y);
     // The tilted sole must stay on or above everything under the footprint, off the centre line
     // too: sweep the tilted foot box down onto the ground (exact, separating axes).
     let _ = contact;
