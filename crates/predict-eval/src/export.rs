@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::scenes::Scene;
 
 fn pad(buf: &mut Vec<u8>, byte: u8) {
-    while buf.len() % 4 != 0 {
+    while !buf.len().is_multiple_of(4) {
         buf.push(byte);
     }
 }
