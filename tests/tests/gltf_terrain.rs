@@ -15,14 +15,12 @@ fn tempdir(name: &str) -> PathBuf {
     d
 }
 
+/// One primitive: positions, indices, index component type, mode.
+type Prim = (Vec<[f32; 3]>, Vec<u32>, u32, u32);
+
 /// A glTF with one node (translated by `offset`) holding a mesh of the given primitives:
 /// `(positions, indices, component type, mode)`; component type 5121 u8, 5123 u16, 5125 u32.
-fn write_gltf(
-    dir: &Path,
-    name: &str,
-    offset: [f32; 3],
-    prims: &[(Vec<[f32; 3]>, Vec<u32>, u32, u32)],
-) -> PathBuf {
+fn write_gltf(dir: &Path, name: &str, offset: [f32; 3], prims: &[Prim]) -> PathBuf {
     let mut bin = Vec::new();
     let mut views = Vec::new();
     let mut accessors = Vec::new();
