@@ -188,7 +188,8 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         message: e.to_string(),
     })?;
     let travel = root_at(&poses[poses.len() - 1]) - root_at(&poses[0]);
-    let (gait, direction) = classify(&stem);
+    let (gait, by_words) = classify(&stem);
+    let direction = crate::layout::direction_of(&stem).unwrap_or(by_words);
     let clip = Clip {
         schema_version: CLIP_SCHEMA_VERSION,
         name: stem,

@@ -21,6 +21,7 @@
 pub mod bake;
 pub mod bones;
 pub mod import;
+pub mod layout;
 pub mod phase;
 
 use std::path::PathBuf;
@@ -64,6 +65,14 @@ pub enum BakeError {
     #[error("{path}: {message}")]
     Phases {
         /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The asset layout or a binding cannot be made.
+    #[error("{path}: {message}")]
+    Layout {
+        /// The file or folder.
         path: PathBuf,
         /// What is wrong.
         message: String,

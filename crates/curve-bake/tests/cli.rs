@@ -66,3 +66,109 @@ fn cli_bake_and_inspect() {
             && String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/take.bvh")
     );
 }
+
+#[test]
+fn cli_layout_and_bind() {
+    let exe = env!("CARGO_BIN_EXE_curve-bake");
+    let root = tempdir("layout");
+    let clips = root.join("Male_01/Animation/EA_GU/Run");
+    std::fs::create_dir_all(&clips).unwrap();
+    let body = std::fs::read(walk()).unwrap();
+    let mut files = Vec::new();
+    for d in ["F", "B", "L", "R", "LB", "RB"] {
+        let f = clips.join(format!("Run_{d}.bvh"));
+        std::fs::write(&f, &body).unwrap();
+        files.push(f);
+    }
+    let bake = std::process::Command::new(exe)
+        .args(["bake", "--layout"])
+        .args(&files)
+        .output()
+        .unwrap();
+    assert!(
+        bake.status.success(),
+        "{}",
+        String::from_utf8_lossy(&bake.stderr)
+    );
+    let curves = root.join("Male_01/Animation/EA_GU/Male_01_EA_GU_RunCurves");
+    for d in ["F", "B", "LF", "RF", "LB", "RB"] {
+        assert!(curves.join(format!("Run_{d}")).is_dir(), "missing Run_{d}");
+    }
+    assert!(curves.join("Run_LF/Run_L.clip.json").is_file());
+    // Bind it as the normal state's run, keeping what the character file already holds.
+    let characters = root.join("characters");
+    std::fs::create_dir_all(&characters).unwrap();
+    std::fs::write(
+        characters.join("male.json"),
+        r#"{"name": "Male_01", "states": {"guard_rifle": {"walk": {"F": "x"}}}}"#,
+    )
+    .unwrap();
+    let map = root.join("map.json");
+    std::fs::write(&map, r#"{"Male_01": "characters/male.json"}"#).unwrap();
+    let bind = std::process::Command::new(exe)
+        .args(["bind", "--map"])
+        .arg(&map)
+        .args([
+            "--character",
+            "Male_01",
+            "--state",
+            "normal",
+            "--gait",
+            "run",
+            "--curves",
+        ])
+        .arg(&curves)
+        .output()
+        .unwrap();
+    assert!(
+        bind.status.success(),
+        "{}",
+        String::from_utf8_lossy(&bind.stderr)
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(characters.join("male.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["name"], "Male_01");
+    assert_eq!(doc["states"]["guard_rifle"]["walk"]["F"], "x");
+    let run = doc["states"]["normal"]["run"].as_object().unwrap();
+    assert_eq!(run.len(), 6);
+    assert!(run["LF"].as_str().unwrap().ends_with("Run_LF"));
+    // An unknown character names the map and lists what it has; a missing direction is named.
+    let unknown = std::process::Command::new(exe)
+        .args(["bind", "--map"])
+        .arg(&map)
+        .args([
+            "--character",
+            "Female_02",
+            "--state",
+            "normal",
+            "--gait",
+            "run",
+            "--curves",
+        ])
+        .arg(&curves)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&unknown.stderr);
+    assert!(
+        !unknown.status.success() && err.contains("Female_02") && err.contains("Male_01"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(curves.join("Run_RB")).unwrap();
+    let missing = std::process::Command::new(exe)
+        .args(["bind", "--map"])
+        .arg(&map)
+        .args([
+            "--character",
+            "Male_01",
+            "--state",
+            "normal",
+            "--gait",
+            "run",
+            "--curves",
+        ])
+        .arg(&curves)
+        .output()
+        .unwrap();
+    assert!(!missing.status.success() && String::from_utf8_lossy(&missing.stderr).contains("RB"));
+}
