@@ -24,6 +24,8 @@ OPTIONS:
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
                         generated biped (repeatable); each take plays once over each scene
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
+    --terrain FILE.glb  also run on this glTF terrain (repeatable; then only these unless
+                        --scenario is given); the character walks along +Z from the origin
     --write-assets DIR  write every scene as DIR/<name>.glb and exit (the committed
                         assets/terrain/ files are exactly this output)
     --list              list the scenarios and exit
@@ -39,6 +41,7 @@ struct Args {
     markdown: bool,
     takes: Vec<PathBuf>,
     write_assets: Option<PathBuf>,
+    terrains: Vec<PathBuf>,
 }
 
 fn parse() -> Result<Option<Args>, String> {
@@ -51,6 +54,7 @@ fn parse() -> Result<Option<Args>, String> {
         markdown: false,
         takes: Vec::new(),
         write_assets: None,
+        terrains: Vec::new(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -88,6 +92,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
+            "--terrain" => a.terrains.push(PathBuf::from(value("--terrain")?)),
             "--write-assets" => a.write_assets = Some(PathBuf::from(value("--write-assets")?)),
             other => return Err(format!("unknown argument `{other}` (see --help)")),
         }
@@ -137,7 +142,36 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let all = scenarios();
+    let mut all = scenarios();
+    for path in &args.terrains {
+        match predict_core::terrain::gltf_triangles(path) {
+            Ok((vertices, triangles)) => {
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |s| s.to_string_lossy().to_string(),
+                );
+                all.push((
+                    Scene {
+                        name,
+                        vertices,
+                        triangles,
+                    },
+                    Schedule::Walk,
+                ));
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    let mut args = args;
+    if !args.terrains.is_empty() && args.scenarios.is_empty() {
+        args.scenarios = all[all.len() - args.terrains.len()..]
+            .iter()
+            .map(|(s, _)| s.name.clone())
+            .collect();
+    }
     if args.list {
         for (s, sch) in &all {
             println!("{} ({})", s.name, sch.name());
