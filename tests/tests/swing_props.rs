@@ -122,9 +122,9 @@ proptest! {
                     let root = root_at(clip_t);
                     let raw = root + c.walk.ankle_root_space(f, clip_t % c.walk.length());
                     let toe = root + c.walk.toe_root_space(f, clip_t % c.walk.length());
-                    let ankle = plan.ankle_at(raw, toe, root.y, u, config.foot_height_modify);
-                    if let Some(g) = gap(&brute, ankle, toe - raw + ankle, plan.tilt_at(u), &config) {
-                        prop_assert!(g > -2e-3, "foot {f} swing from t = {t}: box {:.1} mm deep at u = {u:.3}; ankle {ankle} raw {raw} tilt {:?} hull {:?} start {} end {} landing {} spacing {} pts {:?}", -g * 1000.0, plan.tilt_at(u) * Vec3::Y, plan.hull.points(), plan.start, plan.distance, plan.landing, plan.spacing, d.profile.points().iter().map(|p| (p.progress, p.height, p.hit)).collect::<Vec<_>>());
+                    let (ankle, tilt) = plan.pose_at(raw, toe, root.y, u, config.foot_height_modify);
+                    if let Some(g) = gap(&brute, ankle, toe - raw + ankle, tilt, &config) {
+                        prop_assert!(g > -2e-3, "foot {f} swing from t = {t}: box {:.1} mm deep at u = {u:.3}", -g * 1000.0);
                     }
                 }
             }

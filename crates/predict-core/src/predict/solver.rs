@@ -208,6 +208,8 @@ struct FootState {
     /// Ground (sole) height under the planted foot, world space.
     ground: f32,
     ground_normal: Vec3,
+    /// `ground_tilt(ground_normal)`, kept so a planted frame computes no tilt.
+    tilt: Quat,
     /// Whether prediction holds for this foot (false after a rejection, until a landing is found).
     valid: bool,
     reject_alpha: f32,
@@ -222,6 +224,7 @@ impl Default for FootState {
             plan: None,
             ground: 0.0,
             ground_normal: Vec3::Y,
+            tilt: Quat::IDENTITY,
             valid: false,
             reject_alpha: 0.0,
             progress: 0.0,
@@ -452,19 +455,14 @@ impl FootIk {
             let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
                 (Some(plan), true) => {
                     let toe = root + rot * input.legs[f].toe;
-                    (
-                        plan.ankle_at(raw[f], toe, root.y, foot.progress, fh),
-                        plan.tilt_at(foot.progress),
-                    )
+                    plan.pose_at(raw[f], toe, root.y, foot.progress, fh)
                 }
-                _ => {
-                    let tilt = ground_tilt(foot.ground_normal, MAX_TILT);
-                    let normal = tilt * Vec3::Y;
-                    (
-                        raw[f] + Vec3::Y * (foot.ground - root.y) + (normal - Vec3::Y) * fh,
-                        tilt,
-                    )
-                }
+                _ => (
+                    raw[f]
+                        + Vec3::Y * (foot.ground - root.y)
+                        + (foot.tilt * Vec3::Y - Vec3::Y) * fh,
+                    foot.tilt,
+                ),
             };
             t.ankle_world = ankle;
             t.offset_world = ankle - raw[f];
@@ -595,6 +593,7 @@ impl FootIk {
                 Some(l) => {
                     foot.ground = l.sole_height;
                     foot.ground_normal = l.normal;
+                    foot.tilt = ground_tilt(l.normal, MAX_TILT);
                     foot.valid = true;
                     foot.reject_alpha = 1.0;
                 }
@@ -772,6 +771,7 @@ impl FootIk {
                 let foot = &mut self.feet[f];
                 foot.ground = plan.end_sole;
                 foot.ground_normal = plan.end_tilt * Vec3::Y;
+                foot.tilt = plan.end_tilt;
             }
             None => {
                 // After a rejection the foot lands where reactive IK put it: find that ground so
@@ -786,6 +786,7 @@ impl FootIk {
                     let foot = &mut self.feet[f];
                     foot.ground = l.sole_height;
                     foot.ground_normal = l.normal;
+                    foot.tilt = ground_tilt(l.normal, MAX_TILT);
                     foot.valid = true;
                 }
             }

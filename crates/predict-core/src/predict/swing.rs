@@ -38,57 +38,63 @@ pub struct SwingPlan {
 }
 
 impl SwingPlan {
-    /// The ankle target at swing progress `u ∈ [0, 1]` for the animated ankle and toe
-    /// (`raw_ankle`, `raw_toe`, world) of a root at height `root_height`: the raw ankle shifted
-    /// from the start ground to the landing ground (eased), then lifted so the sole
-    /// (`foot_height` below the ankle) stays on or above the hull where the foot box is, plus the
-    /// clearance.
+    /// The ankle target and the foot's ground tilt at swing progress `u ∈ [0, 1]`, for the
+    /// animated ankle and toe (`raw_ankle`, `raw_toe`, world) of a root at height `root_height`:
+    /// the raw ankle shifted from the start ground to the landing ground (eased), then lifted so
+    /// the foot box (its sole `foot_height` below the ankle, tilted with the ground) stays on or
+    /// above the hull where the box is, plus the clearance.
     #[must_use]
-    pub fn ankle_at(
+    pub fn pose_at(
         &self,
         raw_ankle: Vec3,
         raw_toe: Vec3,
         root_height: f32,
         u: f32,
         foot_height: f32,
-    ) -> Vec3 {
+    ) -> (Vec3, Quat) {
+        let tilt = self.tilt_at(u);
         let ground = self.start_sole + (self.end_sole - self.start_sole) * smootherstep(u);
         // The ankle stands `foot_height` above the sole along the ground normal.
-        let normal = self.tilt_at(u) * Vec3::Y;
+        let normal = tilt * Vec3::Y;
         let mut target =
             raw_ankle + Vec3::Y * (ground - root_height) + (normal - Vec3::Y) * foot_height;
         let centre = (raw_ankle + raw_toe) * 0.5;
         let along = Vec2::new(centre.x - self.start.x, centre.z - self.start.z).dot(self.direction);
         let s = along.clamp(0.0, self.distance);
-        if let Some(h) = self.hull.max_over(s - self.spacing, s + self.spacing) {
-            // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
-            let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));
-            // The foot box's lowest corner (it tilts with the ground) must clear the path.
-            let d = raw_toe - raw_ankle;
-            let flat = Vec2::new(d.x, d.z);
-            let yaw = if flat.length_squared() > 1e-10 {
-                crate::math::atan2(flat.x, flat.y)
-            } else {
-                0.0
-            };
-            let rotation = self.tilt_at(u) * Quat::from_rotation_y(yaw);
-            let reach = flat.length() * 0.5;
-            let (back, front) = (reach - self.foot_half.z, reach + self.foot_half.z);
-            let mut lowest = f32::INFINITY;
-            for c in [
-                Vec3::new(self.foot_half.x, -foot_height, back),
-                Vec3::new(-self.foot_half.x, -foot_height, back),
-                Vec3::new(self.foot_half.x, -foot_height, front),
-                Vec3::new(-self.foot_half.x, -foot_height, front),
-            ] {
-                lowest = lowest.min((rotation * c).y);
-            }
-            let floor = h + self.clearance * fade - lowest;
-            if target.y < floor {
-                target.y = floor;
-            }
+        let Some(h) = self.hull.max_over(s - self.spacing, s + self.spacing) else {
+            return (target, tilt);
+        };
+        // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
+        let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));
+        let need = h + self.clearance * fade;
+        // No corner of the box can hang lower than its diagonal below the sole: far above the
+        // path, nothing to check.
+        let d = raw_toe - raw_ankle;
+        let flat = Vec2::new(d.x, d.z);
+        let reach = flat.length() * 0.5;
+        let (back, front) = (reach - self.foot_half.z, reach + self.foot_half.z);
+        let diagonal = Vec2::new(self.foot_half.x, back.abs().max(front.abs())).length();
+        if target.y - foot_height - diagonal >= need {
+            return (target, tilt);
         }
-        target
+        // The foot box's lowest corner (it tilts with the ground) must clear the path.
+        let fwd = flat.try_normalize().unwrap_or(Vec2::Y);
+        let (x_axis, z_axis) = (Vec3::new(fwd.y, 0.0, -fwd.x), Vec3::new(fwd.x, 0.0, fwd.y));
+        let mut lowest = f32::INFINITY;
+        for (cx, cz) in [
+            (self.foot_half.x, back),
+            (-self.foot_half.x, back),
+            (self.foot_half.x, front),
+            (-self.foot_half.x, front),
+        ] {
+            let c = x_axis * cx + Vec3::Y * -foot_height + z_axis * cz;
+            lowest = lowest.min((tilt * c).y);
+        }
+        let floor = need - lowest;
+        if target.y < floor {
+            target.y = floor;
+        }
+        (target, tilt)
     }
 
     /// The foot's ground tilt at swing progress `u`.
