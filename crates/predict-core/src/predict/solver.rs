@@ -232,9 +232,13 @@ impl Default for FootState {
     }
 }
 
+/// The pelvis plan, in world heights: `level` is where the pelvis offset puts the hips'
+/// reference (root height plus offset), eased from `from` to `to` over the driving swing. Held in
+/// world space so the pelvis does not inherit the root's own vertical motion or a wrong guess of
+/// it; the offset is `level − root height` each frame.
 #[derive(Clone, Copy, Debug, Default)]
 struct PelvisPlan {
-    current: f32,
+    level: Option<f32>,
     from: f32,
     to: f32,
     driver: Option<usize>,
@@ -471,14 +475,15 @@ impl FootIk {
         }
         if let Some(d) = self.pelvis.driver {
             let u = self.feet[d].progress;
-            self.pelvis.current =
-                self.pelvis.from + (self.pelvis.to - self.pelvis.from) * smootherstep(u);
+            self.pelvis.level =
+                Some(self.pelvis.from + (self.pelvis.to - self.pelvis.from) * smootherstep(u));
             if !self.feet[d].in_swing {
-                self.pelvis.current = self.pelvis.to;
+                self.pelvis.level = Some(self.pelvis.to);
                 self.pelvis.driver = None;
             }
         }
-        predictive.pelvis_offset = Vec3::Y * self.pelvis.current;
+        let level = *self.pelvis.level.get_or_insert(root.y);
+        predictive.pelvis_offset = Vec3::Y * (level - root.y);
 
         // Blend weights (SPEC §5), all frame-rate independent.
         let dt = input.dt;
@@ -727,7 +732,8 @@ impl FootIk {
                 foot.plan = Some(plan);
                 foot.valid = true;
                 // The pelvis: eased over this swing to the lower of the landing and the planted
-                // feet, relative to the root's predicted height at landing, scaled by gait.
+                // feet, scaled by gait relative to the root's predicted height at landing (only
+                // the scaled-away part depends on that guess).
                 let root_land = root_at.y;
                 let mut lowest = plan.end_sole;
                 for (g, other) in self.feet[..self.count].iter().enumerate() {
@@ -746,8 +752,8 @@ impl FootIk {
                         * input.run_weight.clamp(0.0, 1.0);
                 let k = (offset.abs() / config.vertical_trace_height).clamp(0.0, 1.0);
                 let scale = 1.0 + (gait_scale - 1.0) * k;
-                self.pelvis.from = self.pelvis.current;
-                self.pelvis.to = offset * scale;
+                self.pelvis.from = self.pelvis.level.unwrap_or(input.root_position.y);
+                self.pelvis.to = root_land + offset * scale;
                 self.pelvis.driver = Some(f);
             }
             Err(why) => {
