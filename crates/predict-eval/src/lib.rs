@@ -9,12 +9,14 @@
 //! - [`scenes`]: terrains for every scenario.
 //! - [`sim`]: the simulation.
 //! - [`export`]: the scenes as `.glb` files (`predict-eval --write-assets assets/terrain`).
+//! - [`plot`]: PNG plots of sole and pelvis heights, reactive against predictive.
 //! - [`metrics`]: penetration, swing collisions, float, skating, pelvis jerk, landing error,
 //!   reaction lead and over-reach.
 
 pub mod export;
 pub mod gait;
 pub mod metrics;
+pub mod plot;
 pub mod scenes;
 pub mod sim;
 

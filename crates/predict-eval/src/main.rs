@@ -26,6 +26,8 @@ OPTIONS:
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
     --terrain FILE.glb  also run on this glTF terrain (repeatable; then only these unless
                         --scenario is given); the character walks along +Z from the origin
+    --plot DIR          also write DIR/<scenario>_<fps>hz.png: pelvis and sole heights over
+                        time, reactive (warm colours) against predictive (cool), ground grey
     --write-assets DIR  write every scene as DIR/<name>.glb and exit (the committed
                         assets/terrain/ files are exactly this output)
     --list              list the scenarios and exit
@@ -42,6 +44,7 @@ struct Args {
     takes: Vec<PathBuf>,
     write_assets: Option<PathBuf>,
     terrains: Vec<PathBuf>,
+    plot: Option<PathBuf>,
 }
 
 fn parse() -> Result<Option<Args>, String> {
@@ -55,6 +58,7 @@ fn parse() -> Result<Option<Args>, String> {
         takes: Vec::new(),
         write_assets: None,
         terrains: Vec::new(),
+        plot: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(arg) = it.next() {
@@ -92,6 +96,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
+            "--plot" => a.plot = Some(PathBuf::from(value("--plot")?)),
             "--terrain" => a.terrains.push(PathBuf::from(value("--terrain")?)),
             "--write-assets" => a.write_assets = Some(PathBuf::from(value("--write-assets")?)),
             other => return Err(format!("unknown argument `{other}` (see --help)")),
@@ -244,6 +249,7 @@ fn main() -> ExitCode {
             }
         };
         for &fps in &args.fps {
+            let mut pair = Vec::new();
             for mode in [Mode::Reactive, Mode::Predictive] {
                 let run = match simulate(
                     &terrain,
@@ -293,6 +299,19 @@ fn main() -> ExitCode {
                     "prediction_queries": run.prediction_queries,
                     "reactive_traces": run.reactive_traces,
                 }));
+                pair.push(run);
+            }
+            if let Some(dir) = &args.plot {
+                let path = dir.join(format!("{}_{fps}hz.png", scene.name));
+                let written = std::fs::create_dir_all(dir)
+                    .map_err(|e| format!("{}: {e}", dir.display()))
+                    .and_then(|()| {
+                        predict_eval::plot::write_plot(&path, &terrain, &pair[0], &pair[1], &config)
+                    });
+                if let Err(e) = written {
+                    eprintln!("error: {e}");
+                    return ExitCode::FAILURE;
+                }
             }
         }
     }

@@ -73,3 +73,23 @@ fn bad_flags_and_files_fail_with_a_message() {
         .unwrap();
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("--terrain"));
 }
+
+#[test]
+fn plot_flag_writes_png_files() {
+    let exe = env!("CARGO_BIN_EXE_predict-eval");
+    let dir = std::env::temp_dir().join(format!("predict-eval-plots-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let run = std::process::Command::new(exe)
+        .args(["--fps", "30", "--scenario", "box_10cm_at_300cm", "--plot"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let png = std::fs::read(dir.join("box_10cm_at_300cm_30hz.png")).unwrap();
+    assert_eq!(&png[..8], &[0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
