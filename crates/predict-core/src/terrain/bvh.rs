@@ -291,6 +291,52 @@ impl TriangleTerrain {
         super::BruteForceTerrain::from_mesh(self.mesh.clone())
     }
 
+    /// Nearest-first traversal with a shrinking interval: `enter` gives a node's entry distance
+    /// within the current limit (or `None` to skip it), `leaf` tests a leaf's triangles and
+    /// lowers the limit when it finds something nearer.
+    #[inline]
+    fn nearest_first(
+        &self,
+        mut limit: f32,
+        enter: impl Fn(&Node, f32) -> Option<f32>,
+        mut leaf: impl FnMut(core::ops::Range<usize>, &mut f32),
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack: Stack<(u32, f32)> = Stack::new();
+        if let Some(t) = enter(self.node(0), limit) {
+            stack.push((0, t));
+        }
+        while let Some((i, t)) = stack.pop() {
+            if t > limit {
+                continue;
+            }
+            let node = self.node(i);
+            if node.count > 0 {
+                leaf(self.leaf(node), &mut limit);
+                continue;
+            }
+            let (a, b) = (node.first, node.first + 1);
+            let ta = enter(self.node(a), limit);
+            let tb = enter(self.node(b), limit);
+            // Push the farther child first so the nearer one is visited first.
+            match (ta, tb) {
+                (Some(ta), Some(tb)) if ta <= tb => {
+                    stack.push((b, tb));
+                    stack.push((a, ta));
+                }
+                (Some(ta), Some(tb)) => {
+                    stack.push((a, ta));
+                    stack.push((b, tb));
+                }
+                (Some(ta), None) => stack.push((a, ta)),
+                (None, Some(tb)) => stack.push((b, tb)),
+                (None, None) => {}
+            }
+        }
+    }
+
     fn leaf(&self, node: &Node) -> core::ops::Range<usize> {
         node.first as usize..(node.first + node.count) as usize
     }
@@ -374,96 +420,41 @@ fn tree_depth(nodes: &[Node]) -> usize {
 impl Terrain for TriangleTerrain {
     fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
         let q = PreparedSweep::new(sweep)?;
-        if self.nodes.is_empty() {
-            return Ok(None);
-        }
         let mut best: Option<(super::narrow::LocalHit, u32)> = None;
-        let mut limit = q.max_distance;
-        let mut stack: Stack<(u32, f32)> = Stack::new();
-        if let Some(t) = q.enter(self.node(0).min, self.node(0).max, limit) {
-            stack.push((0, t));
-        }
-        while let Some((i, t)) = stack.pop() {
-            if t > limit {
-                continue;
-            }
-            let node = self.node(i);
-            if node.count > 0 {
-                for tri in self.leaf(node) {
-                    if let Some(h) = q.test(&self.mesh.triangle(tri), limit)
+        self.nearest_first(
+            q.max_distance,
+            |n, limit| q.enter(n.min, n.max, limit),
+            |tris, limit| {
+                for tri in tris {
+                    if let Some(h) = q.test(&self.mesh.triangle(tri), *limit)
                         && best.is_none_or(|(b, _)| h.toi < b.toi)
                     {
-                        limit = h.toi;
+                        *limit = h.toi;
                         best = Some((h, tri as u32));
                     }
                 }
-                continue;
-            }
-            let (a, b) = (node.first, node.first + 1);
-            let ta = q.enter(self.node(a).min, self.node(a).max, limit);
-            let tb = q.enter(self.node(b).min, self.node(b).max, limit);
-            // Push the farther child first so the nearer one is visited first.
-            match (ta, tb) {
-                (Some(ta), Some(tb)) if ta <= tb => {
-                    stack.push((b, tb));
-                    stack.push((a, ta));
-                }
-                (Some(ta), Some(tb)) => {
-                    stack.push((a, ta));
-                    stack.push((b, tb));
-                }
-                (Some(ta), None) => stack.push((a, ta)),
-                (None, Some(tb)) => stack.push((b, tb)),
-                (None, None) => {}
-            }
-        }
+            },
+        );
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
 
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
         let q = PreparedRay::new(ray)?;
-        if self.nodes.is_empty() {
-            return Ok(None);
-        }
         let mut best: Option<(f32, bool, u32)> = None;
-        let mut limit = q.max_distance;
-        let mut stack: Stack<(u32, f32)> = Stack::new();
-        if let Some(t) = q.enter(self.node(0).min, self.node(0).max, limit) {
-            stack.push((0, t));
-        }
-        while let Some((i, t)) = stack.pop() {
-            if t > limit {
-                continue;
-            }
-            let node = self.node(i);
-            if node.count > 0 {
-                for tri in self.leaf(node) {
-                    if let Some((d, back)) = q.test(&self.mesh.triangle(tri), limit)
+        self.nearest_first(
+            q.max_distance,
+            |n, limit| q.enter(n.min, n.max, limit),
+            |tris, limit| {
+                for tri in tris {
+                    if let Some((d, back)) = q.test(&self.mesh.triangle(tri), *limit)
                         && best.is_none_or(|(bd, _, _)| d < bd)
                     {
-                        limit = d;
+                        *limit = d;
                         best = Some((d, back, tri as u32));
                     }
                 }
-                continue;
-            }
-            let (a, b) = (node.first, node.first + 1);
-            let ta = q.enter(self.node(a).min, self.node(a).max, limit);
-            let tb = q.enter(self.node(b).min, self.node(b).max, limit);
-            match (ta, tb) {
-                (Some(ta), Some(tb)) if ta <= tb => {
-                    stack.push((b, tb));
-                    stack.push((a, ta));
-                }
-                (Some(ta), Some(tb)) => {
-                    stack.push((a, ta));
-                    stack.push((b, tb));
-                }
-                (Some(ta), None) => stack.push((a, ta)),
-                (None, Some(tb)) => stack.push((b, tb)),
-                (None, None) => {}
-            }
-        }
+            },
+        );
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }
 
