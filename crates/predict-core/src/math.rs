@@ -3,7 +3,6 @@
 //! The rest of the crate calls these, so a `no_std` build never reaches for `std`.
 
 #[cfg(feature = "std")]
-#[allow(dead_code)]
 mod imp {
     #[inline]
     pub(crate) fn floor(x: f32) -> f32 {
@@ -36,7 +35,6 @@ mod imp {
 }
 
 #[cfg(not(feature = "std"))]
-#[allow(dead_code)]
 mod imp {
     #[inline]
     pub(crate) fn floor(x: f32) -> f32 {
@@ -68,7 +66,6 @@ mod imp {
     }
 }
 
-#[allow(unused_imports, dead_code)]
 pub(crate) use imp::{atan2, ceil, cos, exp, floor, sin, sqrt};
 
 /// `acos` of `x` clamped to `[-1, 1]`, via `atan2` so both float backends agree.
