@@ -35,31 +35,25 @@ impl BruteForceTerrain {
 impl Terrain for BruteForceTerrain {
     fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
         let q = PreparedSweep::new(sweep)?;
-        let mut best: Option<SweepHit> = None;
-        let mut limit = q.max_distance;
-        for i in 0..self.mesh.triangles.len() {
-            if let Some(h) = q.test(&self.mesh.triangle(i), limit)
-                && best.is_none_or(|b| h.toi < b.time_of_impact)
-            {
-                limit = h.toi;
-                best = Some(SweepHit::from_local(&h, q.origin, i as u32));
-            }
-        }
-        Ok(best)
+        let (mut best, mut limit) = (None, q.max_distance);
+        q.nearest_in(
+            &self.mesh,
+            0..self.mesh.triangles.len(),
+            &mut limit,
+            &mut best,
+        );
+        Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
 
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
         let q = PreparedRay::new(ray)?;
-        let mut best: Option<(f32, bool, u32)> = None;
-        let mut limit = q.max_distance;
-        for i in 0..self.mesh.triangles.len() {
-            if let Some((d, back)) = q.test(&self.mesh.triangle(i), limit)
-                && best.is_none_or(|(bd, _, _)| d < bd)
-            {
-                limit = d;
-                best = Some((d, back, i as u32));
-            }
-        }
+        let (mut best, mut limit) = (None, q.max_distance);
+        q.nearest_in(
+            &self.mesh,
+            0..self.mesh.triangles.len(),
+            &mut limit,
+            &mut best,
+        );
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }
 

@@ -424,16 +424,7 @@ impl Terrain for TriangleTerrain {
         self.nearest_first(
             q.max_distance,
             |n, limit| q.enter(n.min, n.max, limit),
-            |tris, limit| {
-                for tri in tris {
-                    if let Some(h) = q.test(&self.mesh.triangle(tri), *limit)
-                        && best.is_none_or(|(b, _)| h.toi < b.toi)
-                    {
-                        *limit = h.toi;
-                        best = Some((h, tri as u32));
-                    }
-                }
-            },
+            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
         );
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
@@ -444,16 +435,7 @@ impl Terrain for TriangleTerrain {
         self.nearest_first(
             q.max_distance,
             |n, limit| q.enter(n.min, n.max, limit),
-            |tris, limit| {
-                for tri in tris {
-                    if let Some((d, back)) = q.test(&self.mesh.triangle(tri), *limit)
-                        && best.is_none_or(|(bd, _, _)| d < bd)
-                    {
-                        *limit = d;
-                        best = Some((d, back, tri as u32));
-                    }
-                }
-            },
+            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
         );
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }

@@ -113,6 +113,26 @@ impl PreparedSweep {
         (self.basis.x_axis, self.basis.z_axis, self.half)
     }
 
+    /// The nearest hit among `triangles` closer than `limit`, folded into `best` (lowering
+    /// `limit` when one is found): the leaf test of the BVH and the whole of the brute force.
+    #[inline]
+    pub(crate) fn nearest_in(
+        &self,
+        mesh: &Mesh,
+        triangles: core::ops::Range<usize>,
+        limit: &mut f32,
+        best: &mut Option<(LocalHit, u32)>,
+    ) {
+        for tri in triangles {
+            if let Some(h) = self.test(&mesh.triangle(tri), *limit)
+                && best.is_none_or(|(b, _)| h.toi < b.toi)
+            {
+                *limit = h.toi;
+                *best = Some((h, tri as u32));
+            }
+        }
+    }
+
     /// The narrow phase against one triangle (world-space corners).
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
@@ -163,6 +183,25 @@ impl PreparedRay {
             self.inv_dir,
             limit,
         )
+    }
+
+    /// As [`PreparedSweep::nearest_in`]: `(distance, back face, triangle)` of the nearest hit.
+    #[inline]
+    pub(crate) fn nearest_in(
+        &self,
+        mesh: &Mesh,
+        triangles: core::ops::Range<usize>,
+        limit: &mut f32,
+        best: &mut Option<(f32, bool, u32)>,
+    ) {
+        for tri in triangles {
+            if let Some((d, back)) = self.test(&mesh.triangle(tri), *limit)
+                && best.is_none_or(|(bd, _, _)| d < bd)
+            {
+                *limit = d;
+                *best = Some((d, back, tri as u32));
+            }
+        }
     }
 
     #[inline]

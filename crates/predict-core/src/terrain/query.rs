@@ -40,23 +40,12 @@ impl BoxSweep {
     /// Checks every field and returns the unit direction.
     pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
         finite3(self.center, "center")?;
-        finite3(self.half_extents, "half_extents")?;
+        size3(self.half_extents, "half_extents")?;
         if !self.rotation.is_finite() {
             return Err(TerrainError::NonFiniteQuery("rotation"));
         }
-        finite3(self.direction, "direction")?;
-        if !self.max_distance.is_finite() {
-            return Err(TerrainError::NonFiniteQuery("max_distance"));
-        }
-        if self.half_extents.min_element() < 0.0 {
-            return Err(TerrainError::NegativeQuery("half_extents"));
-        }
-        if self.max_distance < 0.0 {
-            return Err(TerrainError::NegativeQuery("max_distance"));
-        }
-        self.direction
-            .try_normalize()
-            .ok_or(TerrainError::ZeroDirection)
+        distance(self.max_distance, "max_distance")?;
+        unit(self.direction)
     }
 
     /// The box's world rotation as a matrix whose columns are its unit axes.
@@ -94,16 +83,8 @@ impl Ray {
 
     pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
         finite3(self.origin, "origin")?;
-        finite3(self.direction, "direction")?;
-        if !self.max_distance.is_finite() {
-            return Err(TerrainError::NonFiniteQuery("max_distance"));
-        }
-        if self.max_distance < 0.0 {
-            return Err(TerrainError::NegativeQuery("max_distance"));
-        }
-        self.direction
-            .try_normalize()
-            .ok_or(TerrainError::ZeroDirection)
+        distance(self.max_distance, "max_distance")?;
+        unit(self.direction)
     }
 }
 
@@ -144,19 +125,11 @@ impl ProfileQuery {
     pub(crate) fn validate(&self, capacity: usize) -> Result<(), TerrainError> {
         finite3(self.start, "start")?;
         finite3(self.end, "end")?;
-        finite3(self.half_extents, "half_extents")?;
+        size3(self.half_extents, "half_extents")?;
         if !self.yaw.is_finite() {
             return Err(TerrainError::NonFiniteQuery("yaw"));
         }
-        if !self.max_distance.is_finite() {
-            return Err(TerrainError::NonFiniteQuery("max_distance"));
-        }
-        if self.half_extents.min_element() < 0.0 {
-            return Err(TerrainError::NegativeQuery("half_extents"));
-        }
-        if self.max_distance < 0.0 {
-            return Err(TerrainError::NegativeQuery("max_distance"));
-        }
+        distance(self.max_distance, "max_distance")?;
         let capacity = capacity.min(MAX_PROFILE_SAMPLES);
         if self.count > capacity {
             return Err(TerrainError::TooManySamples {
@@ -166,6 +139,33 @@ impl ProfileQuery {
         }
         Ok(())
     }
+}
+
+/// A finite, non-negative size (every component).
+fn size3(v: Vec3, field: &'static str) -> Result<(), TerrainError> {
+    finite3(v, field)?;
+    if v.min_element() < 0.0 {
+        Err(TerrainError::NegativeQuery(field))
+    } else {
+        Ok(())
+    }
+}
+
+/// A finite, non-negative distance.
+fn distance(v: f32, field: &'static str) -> Result<(), TerrainError> {
+    if !v.is_finite() {
+        Err(TerrainError::NonFiniteQuery(field))
+    } else if v < 0.0 {
+        Err(TerrainError::NegativeQuery(field))
+    } else {
+        Ok(())
+    }
+}
+
+/// A finite, non-zero direction, normalised.
+fn unit(direction: Vec3) -> Result<Vec3, TerrainError> {
+    finite3(direction, "direction")?;
+    direction.try_normalize().ok_or(TerrainError::ZeroDirection)
 }
 
 fn finite3(v: Vec3, field: &'static str) -> Result<(), TerrainError> {
