@@ -278,37 +278,12 @@ fn main() -> ExitCode {
                 } else {
                     print_row(&scene.name, fps, mode, &m);
                 }
-                runs.push(serde_json::json!({
-                    "scenario": scene.name,
-                    "character": character.name,
-                    "mode": mode.name(),
-                    "fps": fps,
-                    "frames": m.frames,
-                    "penetration_max_mm": m.penetration_max_mm,
-                    "penetration_frames_over_5mm_pct": m.penetration_frames_over_5mm_pct,
-                    "swing_collision_frames": m.swing_collision_frames,
-                    "min_swing_clearance_cm": m.min_swing_clearance_cm,
-                    "stance_float_max_mm": m.stance_float_max_mm,
-                    "skating_ratio": m.skating_ratio,
-                    "pelvis_jerk_rms": m.pelvis_jerk_rms,
-                    "landing_error_cm_p95": m.landing_error_cm_p95,
-                    "reaction_lead_ms": m.reaction_lead_ms,
-                    "over_reach_frames": m.over_reach_frames,
-                    "penetration_stance_max_mm": m.penetration_stance_max_mm,
-                    "penetration_swing_max_mm": m.penetration_swing_max_mm,
-                    "prediction_queries": run.prediction_queries,
-                    "reactive_traces": run.reactive_traces,
-                }));
+                runs.push(run_json(&scene.name, &character.name, mode, fps, &m, &run));
                 pair.push(run);
             }
             if let Some(dir) = &args.plot {
                 let path = dir.join(format!("{}_{fps}hz.png", scene.name));
-                let written = std::fs::create_dir_all(dir)
-                    .map_err(|e| format!("{}: {e}", dir.display()))
-                    .and_then(|()| {
-                        predict_eval::plot::write_plot(&path, &terrain, &pair[0], &pair[1], &config)
-                    });
-                if let Err(e) = written {
+                if let Err(e) = write_plot(dir, &path, &terrain, &pair, &config) {
                     eprintln!("error: {e}");
                     return ExitCode::FAILURE;
                 }
@@ -316,17 +291,70 @@ fn main() -> ExitCode {
         }
     }
     if let Some(path) = &args.json {
-        let doc = serde_json::json!({ "runs": runs });
-        let text = serde_json::to_string_pretty(&doc).expect("JSON of plain numbers");
-        let tmp = path.with_extension("json.tmp");
-        if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            let _ = std::fs::remove_file(&tmp);
+        if let Err(e) = write_json(path, runs) {
+            eprintln!("error: {e}");
             return ExitCode::FAILURE;
         }
-        eprintln!("wrote {}", path.display());
     }
     ExitCode::SUCCESS
+}
+
+/// One run as the JSON document of issue #6 has it, plus the query counts.
+fn run_json(
+    scenario: &str,
+    character: &str,
+    mode: Mode,
+    fps: u32,
+    m: &Metrics,
+    run: &predict_eval::sim::Run,
+) -> serde_json::Value {
+    serde_json::json!({
+        "scenario": scenario,
+        "character": character,
+        "mode": mode.name(),
+        "fps": fps,
+        "frames": m.frames,
+        "penetration_max_mm": m.penetration_max_mm,
+        "penetration_frames_over_5mm_pct": m.penetration_frames_over_5mm_pct,
+        "swing_collision_frames": m.swing_collision_frames,
+        "min_swing_clearance_cm": m.min_swing_clearance_cm,
+        "stance_float_max_mm": m.stance_float_max_mm,
+        "skating_ratio": m.skating_ratio,
+        "pelvis_jerk_rms": m.pelvis_jerk_rms,
+        "landing_error_cm_p95": m.landing_error_cm_p95,
+        "reaction_lead_ms": m.reaction_lead_ms,
+        "over_reach_frames": m.over_reach_frames,
+        "penetration_stance_max_mm": m.penetration_stance_max_mm,
+        "penetration_swing_max_mm": m.penetration_swing_max_mm,
+        "prediction_queries": run.prediction_queries,
+        "reactive_traces": run.reactive_traces,
+    })
+}
+
+/// Writes `{"runs": [...]}` atomically (temporary file, then rename).
+fn write_json(path: &std::path::Path, runs: Vec<serde_json::Value>) -> Result<(), String> {
+    let doc = serde_json::json!({ "runs": runs });
+    let text = serde_json::to_string_pretty(&doc).expect("JSON of plain numbers");
+    let tmp = path.with_extension("json.tmp");
+    if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(format!("cannot write {}: {e}", path.display()));
+    }
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+/// The reactive and predictive runs of one scene as a PNG in `dir`.
+fn write_plot(
+    dir: &std::path::Path,
+    path: &std::path::Path,
+    terrain: &predict_core::terrain::TriangleTerrain,
+    pair: &[predict_eval::sim::Run],
+    config: &PredictConfig,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))
+        .and_then(|()| predict_eval::plot::write_plot(path, terrain, &pair[0], &pair[1], config))
 }
 
 fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
@@ -388,6 +416,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
         })
         .collect();
     let config = PredictConfig::default();
+    let mut runs = Vec::new();
     if args.markdown {
         println!(
             "| take | scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |"
@@ -411,6 +440,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                 }
             };
             for &fps in &args.fps {
+                let mut pair = Vec::new();
                 for mode in [Mode::Reactive, Mode::Predictive] {
                     let run = match simulate_take(&terrain, &take, mode, fps, &config) {
                         Ok(r) => r,
@@ -433,8 +463,23 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                         print!("{:<24} ", take.name);
                         print_row(&scene.name, fps, mode, &m);
                     }
+                    runs.push(run_json(&scene.name, &take.name, mode, fps, &m, &run));
+                    pair.push(run);
+                }
+                if let Some(dir) = &args.plot {
+                    let path = dir.join(format!("{}_{}_{fps}hz.png", take.name, scene.name));
+                    if let Err(e) = write_plot(dir, &path, &terrain, &pair, &config) {
+                        eprintln!("error: {e}");
+                        return ExitCode::FAILURE;
+                    }
                 }
             }
+        }
+    }
+    if let Some(path) = &args.json {
+        if let Err(e) = write_json(path, runs) {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
         }
     }
     ExitCode::SUCCESS

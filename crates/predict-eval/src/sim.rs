@@ -8,7 +8,7 @@ use predict_core::clip::Clip;
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::ik::{TwoBone, solve_two_bone};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, SolveError};
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
 use predict_core::terrain::{Ray, Terrain, TriangleTerrain};
 
 use crate::gait::{self, GaitParams, Rig};
@@ -136,6 +136,8 @@ pub struct FootFrame {
     pub toe: Vec3,
     /// Hip after the pelvis offset, world space.
     pub hip: Vec3,
+    /// Knee after IK, world space.
+    pub knee: Vec3,
     /// Ground tilt applied to the foot (`tilt * animated rotation`).
     pub tilt: Quat,
     /// Whether the foot is in a swing.
@@ -252,6 +254,220 @@ impl RootProfile {
     }
 }
 
+/// What moves the character: the generated biped's idle/walk/run blend at given weights, or a
+/// take played from its start with its own root motion.
+#[derive(Clone, Copy, Debug)]
+pub enum Driver<'a> {
+    /// A [`Character`]'s clips blended by movement and gait weight.
+    Gait {
+        /// The character.
+        character: &'a Character,
+        /// 0 standing, 1 moving.
+        move_weight: f32,
+        /// 0 walking, 1 running.
+        run_weight: f32,
+    },
+    /// A baked take.
+    Take(&'a Take),
+}
+
+impl Driver<'_> {
+    /// The leg proportions.
+    #[must_use]
+    pub fn rig(&self) -> Rig {
+        match self {
+            Self::Gait { character, .. } => character.rig,
+            Self::Take(take) => take.rig,
+        }
+    }
+}
+
+/// The simulation one frame at a time: the solver's state, the root's progress along the path
+/// and the landing each swing predicted. [`simulate`] and [`simulate_take`] loop over it; the
+/// viewer steps it live.
+#[derive(Clone, Debug)]
+pub struct Walker {
+    mode: Mode,
+    ik: FootIk,
+    profile: RootProfile,
+    frame: usize,
+    // f64 so that a sum of equal steps is exactly `k · dt` (every step's `f32` is exact in it).
+    time: f64,
+    progress: f32,
+    travelled: Vec3,
+    predicted: [Option<Vec3>; 2],
+}
+
+impl Walker {
+    /// A walker at the path's start (`z = 0`) whose root follows the ground under `x = 0` for
+    /// `z ∈ [from, to]`.
+    #[must_use]
+    pub fn new(terrain: &TriangleTerrain, mode: Mode, from: f32, to: f32) -> Self {
+        Self {
+            mode,
+            ik: FootIk::new(2),
+            profile: RootProfile::new(terrain, from, to),
+            frame: 0,
+            time: 0.0,
+            progress: 0.0,
+            travelled: Vec3::ZERO,
+            predicted: [None; 2],
+        }
+    }
+
+    /// Which foot IK drives the legs.
+    #[must_use]
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// Switches the foot IK; the solver keeps its state, so the change blends as SPEC §5 says.
+    pub fn set_mode(&mut self, mode: Mode) {
+        self.mode = mode;
+    }
+
+    /// Simulated seconds so far.
+    #[must_use]
+    pub fn time(&self) -> f32 {
+        self.time as f32
+    }
+
+    /// Root travel along the path so far, metres.
+    #[must_use]
+    pub fn travelled(&self) -> Vec3 {
+        self.travelled
+    }
+
+    /// The solver, for its counters.
+    #[must_use]
+    pub fn ik(&self) -> &FootIk {
+        &self.ik
+    }
+
+    /// The solver's full output of the last step: targets of both modes and the debug record of
+    /// every prediction step.
+    #[must_use]
+    pub fn output(&self) -> &FrameOutput {
+        self.ik.output()
+    }
+
+    /// Advances by `dt` seconds (the first step does not advance) and solves the frame.
+    ///
+    /// # Errors
+    /// [`SolveError`] if the solver refuses the frame (an invalid configuration).
+    pub fn step(
+        &mut self,
+        terrain: &TriangleTerrain,
+        driver: Driver<'_>,
+        config: &PredictConfig,
+        dt: f32,
+    ) -> Result<Frame, SolveError> {
+        let config = PredictConfig {
+            is_apply_predict_ik: self.mode == Mode::Predictive,
+            ..*config
+        };
+        let first = self.frame == 0;
+        let dt = if first { 0.0 } else { dt };
+        let time = self.time + f64::from(dt);
+        let t = time as f32;
+        let rig = driver.rig();
+        let mut legs = [LegPose::default(); 2];
+        let frame = match driver {
+            Driver::Gait {
+                character,
+                move_weight: m,
+                run_weight: w,
+            } => {
+                let clips = [&character.idle, &character.walk, &character.run];
+                let weights = [(1.0 - m).max(0.0), m * (1.0 - w), m * w];
+                // Keep a sliver of idle so the weights never all vanish.
+                let weights = if weights.iter().sum::<f32>() <= 0.0 {
+                    [1.0, 0.0, 0.0]
+                } else {
+                    weights
+                };
+                let lengths = clips.map(Clip::length);
+                let group = SyncGroup::new(&lengths, &weights).map_err(SolveError::Blend)?;
+                let leader_length = lengths[group.leader()];
+                // Followers keep the leader's progress; the root travels what the blended feet
+                // cover.
+                let speed: f32 = group
+                    .weights()
+                    .iter()
+                    .zip(&clips)
+                    .map(|(b, c)| b * c.root_velocity.length() * c.length())
+                    .sum::<f32>()
+                    / leader_length;
+                self.progress = (self.progress + dt / leader_length).rem_euclid(1.0);
+                self.travelled.z += speed * dt;
+                let times = lengths.map(|l| self.progress * l);
+                let (root_y, slope) = self.profile.at(self.travelled.z);
+                let root = Vec3::new(0.0, root_y, self.travelled.z);
+                for (side, leg) in legs.iter_mut().enumerate() {
+                    let ankle = group
+                        .reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
+                    let toe =
+                        group.reblend(&[0, 1, 2].map(|i| clips[i].toe_root_space(side, times[i])));
+                    *leg = gait::leg_pose(&rig, side, ankle, toe);
+                }
+                let input = FrameInput {
+                    dt,
+                    root_position: root,
+                    root_rotation: Quat::IDENTITY,
+                    root_velocity: Vec3::new(0.0, slope * speed, speed),
+                    yaw_rate: 0.0,
+                    clips: &clips,
+                    weights: &weights,
+                    times: ClipTimes::PerClip(&times),
+                    legs: &legs,
+                    run_weight: w,
+                    moving: m > 0.05,
+                };
+                let output = self.ik.update(&input, terrain, &config)?;
+                record(t, root, rig.hip_height, &legs, output, self.mode, &mut self.predicted)
+            }
+            Driver::Take(take) => {
+                let clip = &take.clip;
+                let velocity = clip.root_velocity;
+                self.travelled = Vec3::new(velocity.x, 0.0, velocity.z) * t;
+                let (root_y, slope) = self.profile.at(self.travelled.z);
+                let root = Vec3::new(self.travelled.x, root_y, self.travelled.z);
+                let times = [t];
+                for (side, leg) in legs.iter_mut().enumerate() {
+                    *leg = gait::leg_pose(
+                        &rig,
+                        side,
+                        clip.ankle_root_space(side, t),
+                        clip.toe_root_space(side, t),
+                    );
+                }
+                let input = FrameInput {
+                    dt,
+                    root_position: root,
+                    root_rotation: Quat::IDENTITY,
+                    root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
+                    yaw_rate: 0.0,
+                    clips: &[clip],
+                    weights: &[1.0],
+                    times: ClipTimes::PerClip(&times),
+                    legs: &legs,
+                    run_weight: if clip.gait == predict_core::clip::Gait::Walk {
+                        0.0
+                    } else {
+                        1.0
+                    },
+                    moving: true,
+                };
+                let output = self.ik.update(&input, terrain, &config)?;
+                record(t, root, rig.hip_height, &legs, output, self.mode, &mut self.predicted)
+            }
+        };
+        self.frame += 1;
+        self.time = time;
+        Ok(frame)
+    }
+}
+
 /// Simulates `duration` seconds at `fps` from `z = 0`.
 ///
 /// # Errors
@@ -265,81 +481,28 @@ pub fn simulate(
     duration: f32,
     config: &PredictConfig,
 ) -> Result<Run, SolveError> {
-    let config = PredictConfig {
-        is_apply_predict_ik: mode == Mode::Predictive,
-        ..*config
-    };
-    let rig = character.rig;
-    let clips = [&character.idle, &character.walk, &character.run];
-    let mut ik = FootIk::new(2);
     let dt = 1.0 / fps as f32;
     let frames = (duration * fps as f32).round() as usize;
-    let mut progress = 0.0f32;
-    let mut z = 0.0f32;
-    let mut out = Vec::with_capacity(frames);
-    let mut predicted = [None::<Vec3>; 2];
     let top_speed = [&character.walk, &character.run]
         .iter()
         .map(|c| c.root_velocity.length())
         .fold(0.0, f32::max);
-    let profile = RootProfile::new(terrain, -1.0, top_speed * duration + 2.0);
+    let mut walker = Walker::new(terrain, mode, -1.0, top_speed * duration + 2.0);
+    let mut out = Vec::with_capacity(frames);
     for k in 0..frames {
-        let t = k as f32 * dt;
-        let (m, w) = schedule.weights(t);
-        let weights = [(1.0 - m).max(0.0), m * (1.0 - w), m * w];
-        // Keep a sliver of idle so the weights never all vanish.
-        let weights = if weights.iter().sum::<f32>() <= 0.0 {
-            [1.0, 0.0, 0.0]
-        } else {
-            weights
+        let (move_weight, run_weight) = schedule.weights(k as f32 * dt);
+        let driver = Driver::Gait {
+            character,
+            move_weight,
+            run_weight,
         };
-        let lengths = clips.map(Clip::length);
-        let group = SyncGroup::new(&lengths, &weights).expect("generated weights are valid");
-        let leader_length = lengths[group.leader()];
-        // Followers keep the leader's progress; the root travels what the blended feet cover.
-        let speed: f32 = group
-            .weights()
-            .iter()
-            .zip(&clips)
-            .map(|(b, c)| b * c.root_velocity.length() * c.length())
-            .sum::<f32>()
-            / leader_length;
-        if k > 0 {
-            progress = (progress + dt / leader_length).rem_euclid(1.0);
-            z += speed * dt;
-        }
-        let times = lengths.map(|l| progress * l);
-        let (root_y, slope) = profile.at(z);
-        let root = Vec3::new(0.0, root_y, z);
-        let mut legs = [LegPose::default(); 2];
-        for (side, leg) in legs.iter_mut().enumerate() {
-            let ankle =
-                group.reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
-            let toe = group.reblend(&[0, 1, 2].map(|i| clips[i].toe_root_space(side, times[i])));
-            *leg = gait::leg_pose(&rig, side, ankle, toe);
-        }
-        let input = FrameInput {
-            dt: if k == 0 { 0.0 } else { dt },
-            root_position: root,
-            root_rotation: Quat::IDENTITY,
-            root_velocity: Vec3::new(0.0, slope * speed, speed),
-            yaw_rate: 0.0,
-            clips: &clips,
-            weights: &weights,
-            times: ClipTimes::PerClip(&times),
-            legs: &legs,
-            run_weight: w,
-            moving: m > 0.05,
-        };
-        let output = ik.update(&input, terrain, &config)?;
-        let frame = record(t, root, rig.hip_height, &legs, output, mode, &mut predicted);
-        out.push(frame);
+        out.push(walker.step(terrain, driver, config, dt)?);
     }
     Ok(Run {
         fps,
         frames: out,
-        prediction_queries: ik.prediction_queries(),
-        reactive_traces: ik.reactive_traces(),
+        prediction_queries: walker.ik().prediction_queries(),
+        reactive_traces: walker.ik().reactive_traces(),
     })
 }
 
@@ -388,6 +551,7 @@ fn record(
             ankle: solved.ankle,
             toe: root + leg.toe,
             hip,
+            knee: solved.knee,
             tilt: targets.feet()[side].tilt,
             in_swing: debug.in_swing,
             over_reach: solved.over_reach,
@@ -443,66 +607,19 @@ pub fn simulate_take(
     fps: u32,
     config: &PredictConfig,
 ) -> Result<Run, SolveError> {
-    let config = PredictConfig {
-        is_apply_predict_ik: mode == Mode::Predictive,
-        ..*config
-    };
     let clip = &take.clip;
-    let clips = [clip];
-    let mut ik = FootIk::new(2);
     let dt = 1.0 / fps as f32;
     let frames = (clip.length() * fps as f32).floor() as usize;
-    let velocity = clip.root_velocity;
-    let reach = velocity.length() * clip.length() + 2.0;
-    let profile = RootProfile::new(terrain, -reach, reach);
+    let reach = clip.root_velocity.length() * clip.length() + 2.0;
+    let mut walker = Walker::new(terrain, mode, -reach, reach);
     let mut out = Vec::with_capacity(frames);
-    let mut predicted = [None::<Vec3>; 2];
-    for k in 0..frames {
-        let t = k as f32 * dt;
-        let flat = Vec3::new(velocity.x, 0.0, velocity.z) * t;
-        let (root_y, slope) = profile.at(flat.z);
-        let root = Vec3::new(flat.x, root_y, flat.z);
-        let times = [t];
-        let legs = [0, 1].map(|side| {
-            gait::leg_pose(
-                &take.rig,
-                side,
-                clip.ankle_root_space(side, t),
-                clip.toe_root_space(side, t),
-            )
-        });
-        let input = FrameInput {
-            dt: if k == 0 { 0.0 } else { dt },
-            root_position: root,
-            root_rotation: Quat::IDENTITY,
-            root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
-            yaw_rate: 0.0,
-            clips: &clips,
-            weights: &[1.0],
-            times: ClipTimes::PerClip(&times),
-            legs: &legs,
-            run_weight: if clip.gait == predict_core::clip::Gait::Walk {
-                0.0
-            } else {
-                1.0
-            },
-            moving: true,
-        };
-        let output = ik.update(&input, terrain, &config)?;
-        out.push(record(
-            t,
-            root,
-            take.rig.hip_height,
-            &legs,
-            output,
-            mode,
-            &mut predicted,
-        ));
+    for _ in 0..frames {
+        out.push(walker.step(terrain, Driver::Take(take), config, dt)?);
     }
     Ok(Run {
         fps,
         frames: out,
-        prediction_queries: ik.prediction_queries(),
-        reactive_traces: ik.reactive_traces(),
+        prediction_queries: walker.ik().prediction_queries(),
+        reactive_traces: walker.ik().reactive_traces(),
     })
 }
