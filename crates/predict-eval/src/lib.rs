@@ -31,3 +31,35 @@ impl scenes::Scene {
         TriangleTerrain::new(self.vertices.clone(), self.triangles.clone())
     }
 }
+
+/// Every scenario the evaluator runs, with its gait schedule: each scene of [`scenes::all`]
+/// walked, then runs, walk→run switches and idle→walk→idle on flat ground and stairs.
+#[must_use]
+pub fn scenarios() -> Vec<(scenes::Scene, sim::Schedule)> {
+    let mut v: Vec<(scenes::Scene, sim::Schedule)> = scenes::all()
+        .into_iter()
+        .map(|s| (s, sim::Schedule::Walk))
+        .collect();
+    let mut f = scenes::flat();
+    f.name = "flat_run".into();
+    v.push((f, sim::Schedule::Run));
+    let mut s = scenes::stairs(15, true);
+    s.name = "stairs_up_15cm_run".into();
+    v.push((s, sim::Schedule::Run));
+    let mut f = scenes::flat();
+    f.name = "flat_walk_to_run".into();
+    v.push((f, sim::Schedule::WalkToRun { at: 2.0 }));
+    let mut s = scenes::stairs(15, true);
+    s.name = "stairs_up_15cm_walk_to_run".into();
+    v.push((s, sim::Schedule::WalkToRun { at: 2.0 }));
+    let mut i = scenes::flat();
+    i.name = "flat_idle_walk_idle".into();
+    v.push((
+        i,
+        sim::Schedule::IdleWalkIdle {
+            start: 1.0,
+            stop: 5.0,
+        },
+    ));
+    v
+}

@@ -106,34 +106,6 @@ fn parse() -> Result<Option<Args>, String> {
 }
 
 /// One scenario: a scene and the schedule driving the character over it.
-fn scenarios() -> Vec<(Scene, Schedule)> {
-    let mut v: Vec<(Scene, Schedule)> = scenes::all()
-        .into_iter()
-        .map(|s| (s, Schedule::Walk))
-        .collect();
-    let mut f = scenes::flat();
-    f.name = "flat_run".into();
-    v.push((f, Schedule::Run));
-    let mut s = scenes::stairs(15, true);
-    s.name = "stairs_up_15cm_run".into();
-    v.push((s, Schedule::Run));
-    let mut f = scenes::flat();
-    f.name = "flat_walk_to_run".into();
-    v.push((f, Schedule::WalkToRun { at: 2.0 }));
-    let mut s = scenes::stairs(15, true);
-    s.name = "stairs_up_15cm_walk_to_run".into();
-    v.push((s, Schedule::WalkToRun { at: 2.0 }));
-    let mut i = scenes::flat();
-    i.name = "flat_idle_walk_idle".into();
-    v.push((
-        i,
-        Schedule::IdleWalkIdle {
-            start: 1.0,
-            stop: 5.0,
-        },
-    ));
-    v
-}
 
 fn main() -> ExitCode {
     let args = match parse() {
@@ -147,7 +119,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let mut all = scenarios();
+    let mut all = predict_eval::scenarios();
     for path in &args.terrains {
         match predict_core::terrain::gltf_triangles(path) {
             Ok((vertices, triangles)) => {

@@ -324,6 +324,14 @@ impl FootIk {
         self.reactive.trace_count()
     }
 
+    /// The planned pelvis while a swing drives it: `(from, to)`, the world heights of the hips'
+    /// reference (root height plus pelvis offset) at that swing's lift-off and at its landing.
+    /// `None` between swings and before the first prediction.
+    #[must_use]
+    pub fn pelvis_plan(&self) -> Option<(f32, f32)> {
+        self.pelvis.driver.map(|_| (self.pelvis.from, self.pelvis.to))
+    }
+
     /// The last frame's output.
     #[must_use]
     pub fn output(&self) -> &FrameOutput {

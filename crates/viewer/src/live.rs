@@ -1,0 +1,438 @@
+//! The live simulation the viewer shows: a scene (terrain and gait schedule), a character, and two
+//! [`Walker`]s on identical input, one predictive and one reactive, stepped at a fixed rate.
+
+use std::path::Path;
+
+use predict_core::config::PredictConfig;
+use predict_core::glam::Vec3;
+use predict_core::terrain::TriangleTerrain;
+use predict_eval::metrics::{Metrics, measure};
+use predict_eval::scenes::Scene;
+use predict_eval::sim::{Character, Driver, Frame, Mode, Run, Schedule, Take, Walker};
+
+/// Length of the path every scene provides, metres (the scenes span `z ∈ [−2, 14]`).
+const PATH_END: f32 = 12.0;
+
+/// A terrain with its name, triangles (for drawing) and the gait schedule it is walked with.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    /// Scenario name or file name.
+    pub name: String,
+    /// Vertices, world space.
+    pub vertices: Vec<Vec3>,
+    /// Triangles.
+    pub triangles: Vec<[u32; 3]>,
+    /// The collision terrain.
+    pub terrain: TriangleTerrain,
+    /// The evaluator's schedule for this scenario.
+    pub schedule: Schedule,
+}
+
+impl LoadedScene {
+    /// A scenario of the evaluator by name (`predict-eval --list`).
+    ///
+    /// # Errors
+    /// A message listing the known names when `name` is not one.
+    pub fn scenario(name: &str) -> Result<Self, String> {
+        let all = predict_eval::scenarios();
+        let Some((scene, schedule)) = all.iter().find(|(s, _)| s.name == name) else {
+            let names: Vec<_> = all.iter().map(|(s, _)| s.name.as_str()).collect();
+            return Err(format!(
+                "unknown scenario `{name}`; known: {}",
+                names.join(", ")
+            ));
+        };
+        Self::from_scene(scene.clone(), *schedule)
+    }
+
+    /// A glTF terrain file, walked.
+    ///
+    /// # Errors
+    /// The loader's message, naming the file.
+    pub fn gltf(path: &Path) -> Result<Self, String> {
+        let (vertices, triangles) =
+            predict_core::terrain::gltf_triangles(path).map_err(|e| e.to_string())?;
+        let name = path
+            .file_name()
+            .map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into());
+        Self::from_scene(
+            Scene {
+                name,
+                vertices,
+                triangles,
+            },
+            Schedule::Walk,
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    fn from_scene(scene: Scene, schedule: Schedule) -> Result<Self, String> {
+        let terrain = scene.terrain().map_err(|e| e.to_string())?;
+        Ok(Self {
+            name: scene.name,
+            vertices: scene.vertices,
+            triangles: scene.triangles,
+            terrain,
+            schedule,
+        })
+    }
+}
+
+/// Who walks: the generated biped (blended idle/walk/run) or a motion-capture take.
+#[derive(Clone, Debug)]
+pub enum Body {
+    /// The project's generated biped.
+    Generated(Character),
+    /// A BVH take baked on the fly.
+    Take(Take),
+}
+
+impl Body {
+    /// Loads a character file: a `.bvh` take (baked with curve-bake).
+    ///
+    /// # Errors
+    /// A message naming the file and what is wrong with it.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("bvh") => Take::from_bvh(path).map(Self::Take).map_err(|e| e.to_string()),
+            _ => Err(format!(
+                "{}: not a character the viewer can load (a .bvh motion-capture take; glTF \
+                 characters need curve-bake's glTF importer)",
+                path.display()
+            )),
+        }
+    }
+
+    /// Name shown in the UI.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        match self {
+            Self::Generated(c) => &c.name,
+            Self::Take(t) => &t.name,
+        }
+    }
+
+    /// Leg proportions.
+    #[must_use]
+    pub fn rig(&self) -> predict_eval::gait::Rig {
+        match self {
+            Self::Generated(c) => c.rig,
+            Self::Take(t) => t.rig,
+        }
+    }
+}
+
+/// How the gait is chosen each frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// The scenario's schedule (as the evaluator runs it).
+    Scripted,
+    /// The keyboard: hold W to walk, Shift to run.
+    Keyboard,
+}
+
+/// One side's recorded run so far.
+#[derive(Clone, Debug, Default)]
+pub struct History {
+    /// Every frame since the last restart.
+    pub frames: Vec<Frame>,
+    /// Metrics over `frames`, refreshed every few frames.
+    pub metrics: Option<Metrics>,
+}
+
+/// The simulation state shown by the viewer.
+#[derive(Clone, Debug)]
+pub struct Live {
+    /// The scene.
+    pub scene: LoadedScene,
+    /// The character.
+    pub body: Body,
+    /// The configuration every step uses (edited live in the panel).
+    pub config: PredictConfig,
+    /// Gait control.
+    pub control: Control,
+    /// Keyboard gait state: movement and run weights, eased toward the keys held.
+    pub keys: (f32, f32),
+    /// Simulation rate, frames per second.
+    pub fps: u32,
+    walkers: [Walker; 2],
+    histories: [History; 2],
+    last: [Frame; 2],
+    weights: (f32, f32),
+    lifts: [u32; 2],
+    planned: [Vec<Vec3>; 2],
+    planned_pelvis: Option<Vec3>,
+    phases: Vec<(f32, [f32; 2])>,
+    /// The last configuration error, if a step was refused (shown in the UI).
+    pub error: Option<String>,
+}
+
+/// Index of the predictive side in [`Live::frame`] and friends.
+pub const PREDICTIVE: usize = 0;
+/// Index of the reactive side.
+pub const REACTIVE: usize = 1;
+
+impl Live {
+    /// A simulation at its first frame.
+    #[must_use]
+    pub fn new(scene: LoadedScene, body: Body, config: PredictConfig, fps: u32) -> Self {
+        let walkers = Self::walkers(&scene, &body);
+        let mut live = Self {
+            scene,
+            body,
+            config,
+            control: Control::Scripted,
+            keys: (0.0, 0.0),
+            fps: fps.max(1),
+            walkers,
+            histories: [History::default(), History::default()],
+            last: [Frame::default(); 2],
+            weights: (0.0, 0.0),
+            lifts: [0; 2],
+            planned: [Vec::new(), Vec::new()],
+            planned_pelvis: None,
+            phases: Vec::new(),
+            error: None,
+        };
+        live.step();
+        live
+    }
+
+    fn walkers(scene: &LoadedScene, body: &Body) -> [Walker; 2] {
+        let (from, to) = match body {
+            Body::Generated(_) => (-1.0, PATH_END + 2.0),
+            Body::Take(t) => {
+                let reach = t.clip.root_velocity.length() * t.clip.length() + 2.0;
+                (-reach, reach)
+            }
+        };
+        [Mode::Predictive, Mode::Reactive].map(|m| Walker::new(&scene.terrain, m, from, to))
+    }
+
+    /// Back to the first frame (keeps scene, character and configuration).
+    pub fn restart(&mut self) {
+        self.keys = (0.0, 0.0);
+        self.reset();
+        self.step();
+    }
+
+    fn reset(&mut self) {
+        self.walkers = Self::walkers(&self.scene, &self.body);
+        self.histories = [History::default(), History::default()];
+        self.lifts = [0; 2];
+        self.planned = [Vec::new(), Vec::new()];
+        self.planned_pelvis = None;
+        self.phases.clear();
+    }
+
+    /// The predictive side's phase curves so far: remaining swing time of each foot (0 in
+    /// stance), seconds, against simulated time.
+    #[must_use]
+    pub fn phases(&self) -> &[(f32, [f32; 2])] {
+        &self.phases
+    }
+
+    /// Replaces the scene and restarts.
+    pub fn set_scene(&mut self, scene: LoadedScene) {
+        self.scene = scene;
+        self.restart();
+    }
+
+    /// Replaces the character and restarts.
+    pub fn set_body(&mut self, body: Body) {
+        self.body = body;
+        self.restart();
+    }
+
+    /// Simulated seconds since the restart.
+    #[must_use]
+    pub fn time(&self) -> f32 {
+        self.walkers[PREDICTIVE].time()
+    }
+
+    /// The side `is_apply_predict_ik` selects.
+    #[must_use]
+    pub fn main_side(&self) -> usize {
+        if self.config.is_apply_predict_ik {
+            PREDICTIVE
+        } else {
+            REACTIVE
+        }
+    }
+
+    /// The last frame of a side.
+    #[must_use]
+    pub fn frame(&self, side: usize) -> &Frame {
+        &self.last[side]
+    }
+
+    /// The walker of a side (its solver output holds the debug record).
+    #[must_use]
+    pub fn walker(&self, side: usize) -> &Walker {
+        &self.walkers[side]
+    }
+
+    /// The recorded frames and metrics of a side.
+    #[must_use]
+    pub fn history(&self, side: usize) -> &History {
+        &self.histories[side]
+    }
+
+    /// Movement and run weights of the last step.
+    #[must_use]
+    pub fn weights(&self) -> (f32, f32) {
+        self.weights
+    }
+
+    /// Whether the run reached its end (the path or the take is used up).
+    #[must_use]
+    pub fn finished(&self) -> bool {
+        match &self.body {
+            Body::Generated(_) => match self.control {
+                Control::Scripted => self.time() >= self.scene.schedule.duration(),
+                Control::Keyboard => self.walkers[PREDICTIVE].travelled().z >= PATH_END,
+            },
+            Body::Take(t) => self.time() + 1.0 / self.fps as f32 >= t.clip.length(),
+        }
+    }
+
+    /// The predictive side's planned path of a foot's current swing (ankle positions, one per
+    /// frame from lift-off to landing), empty outside swings.
+    #[must_use]
+    pub fn planned(&self, foot: usize) -> &[Vec3] {
+        &self.planned[foot]
+    }
+
+    /// Where the predictive side's pelvis is planned to be when the driving swing lands.
+    #[must_use]
+    pub fn planned_pelvis(&self) -> Option<Vec3> {
+        self.planned_pelvis
+    }
+
+    /// Movement and run weights at simulated time `t`.
+    fn weights_at(&self, t: f32) -> (f32, f32) {
+        match self.control {
+            Control::Scripted => self.scene.schedule.weights(t),
+            Control::Keyboard => self.keys,
+        }
+    }
+
+    fn driver(&self, (move_weight, run_weight): (f32, f32)) -> Driver<'_> {
+        match &self.body {
+            Body::Generated(character) => Driver::Gait {
+                character,
+                move_weight,
+                run_weight,
+            },
+            Body::Take(take) => Driver::Take(take),
+        }
+    }
+
+    /// Runs a copy of the predictive walker ahead over a new swing of `foot` to record the path
+    /// the solver will give it and where the pelvis will be at its landing.
+    fn forecast(&mut self, foot: usize, duration: f32) {
+        let dt = 1.0 / self.fps as f32;
+        let mut ahead = self.walkers[PREDICTIVE].clone();
+        let mut path = vec![self.last[PREDICTIVE].feet[foot].ankle];
+        let mut pelvis = None;
+        let steps = (duration * self.fps as f32).ceil() as usize + 2;
+        for _ in 0..steps {
+            let weights = self.weights_at(ahead.time() + dt);
+            let Ok(frame) = ahead.step(&self.scene.terrain, self.driver(weights), &self.config, dt)
+            else {
+                break;
+            };
+            path.push(frame.feet[foot].ankle);
+            pelvis = Some(Vec3::new(frame.root.x, frame.pelvis, frame.root.z));
+            if !frame.feet[foot].in_swing {
+                break;
+            }
+        }
+        self.planned[foot] = path;
+        self.planned_pelvis = pelvis;
+    }
+
+    /// Advances both sides one frame (`1 / fps`), restarting first when the run has finished.
+    pub fn step(&mut self) {
+        if self.finished() {
+            self.reset();
+        }
+        let dt = 1.0 / self.fps as f32;
+        let time = if self.histories[PREDICTIVE].frames.is_empty() {
+            0.0
+        } else {
+            self.time() + dt
+        };
+        self.weights = self.weights_at(time);
+        for side in [PREDICTIVE, REACTIVE] {
+            let (move_weight, run_weight) = self.weights;
+            let driver = match &self.body {
+                Body::Generated(character) => Driver::Gait {
+                    character,
+                    move_weight,
+                    run_weight,
+                },
+                Body::Take(take) => Driver::Take(take),
+            };
+            match self.walkers[side].step(&self.scene.terrain, driver, &self.config, dt) {
+                Ok(frame) => {
+                    self.error = None;
+                    self.last[side] = frame;
+                    self.histories[side].frames.push(frame);
+                    if self.histories[side].frames.len() % 15 == 0 {
+                        self.histories[side].metrics = Some(self.measure(side));
+                    }
+                }
+                Err(e) => self.error = Some(format!("frame refused: {e}")),
+            }
+        }
+        let output = self.walkers[PREDICTIVE].output();
+        let debug: [_; 2] = [output.debug[0], output.debug[1]];
+        let remaining = debug.map(|d| {
+            if d.in_swing {
+                d.predicted_duration * (1.0 - d.swing_progress)
+            } else {
+                0.0
+            }
+        });
+        self.phases.push((self.time(), remaining));
+        for (foot, d) in debug.iter().enumerate() {
+            if !d.in_swing {
+                self.planned[foot].clear();
+            } else if d.lifts != self.lifts[foot] {
+                self.lifts[foot] = d.lifts;
+                if let Some(plan) = d.plan {
+                    self.forecast(foot, plan.duration);
+                }
+            }
+        }
+        if self.walkers[PREDICTIVE].ik().pelvis_plan().is_none() {
+            self.planned_pelvis = None;
+        }
+    }
+
+    /// Eases the keyboard gait toward the keys held (`walk`: W, `run`: Shift) over `dt`.
+    pub fn steer(&mut self, walk: bool, run: bool, dt: f32) {
+        let toward = |v: f32, on: bool, rate: f32| {
+            let target = if on { 1.0 } else { 0.0 };
+            v + (target - v).clamp(-rate * dt, rate * dt)
+        };
+        self.keys = (toward(self.keys.0, walk, 2.0), toward(self.keys.1, run, 2.5));
+    }
+
+    /// The evaluator's metrics over a side's frames so far.
+    #[must_use]
+    pub fn measure(&self, side: usize) -> Metrics {
+        let walker = &self.walkers[side];
+        let run = Run {
+            fps: self.fps,
+            frames: self.histories[side].frames.clone(),
+            prediction_queries: walker.ik().prediction_queries(),
+            reactive_traces: walker.ik().reactive_traces(),
+        };
+        measure(&run, &self.scene.terrain, &self.config)
+    }
+}
