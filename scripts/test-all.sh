@@ -10,6 +10,18 @@ step "toolchain components"
 rustup component add clippy rustfmt >/dev/null 2>&1 || true
 rustup target add thumbv7em-none-eabihf
 
+step "system packages: lavapipe (Mesa's software Vulkan) and Xvfb for the viewer"
+need=()
+ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1 || need+=(mesa-vulkan-drivers)
+command -v xvfb-run >/dev/null 2>&1 || need+=(xvfb xauth)
+if [ ${#need[@]} -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+echo "lavapipe: $(ls /usr/share/vulkan/icd.d/lvp_icd.*.json); xvfb-run: $(command -v xvfb-run)"
+
 step "shared assets"
 if [ ! -d ../shared/assets ]; then
   echo "error: ../shared/assets is missing (the real characters and mocap the tests load)" >&2
@@ -33,10 +45,17 @@ step "core without obvhs (the no_std BVH builder), on the host"
 cargo test -p predict-core --no-default-features --features std
 
 step "benchmarks compile"
-cargo bench --workspace --no-run
+# The viewer has no benchmarks; leaving it out saves a release build of wgpu and egui.
+cargo bench --workspace --exclude viewer --no-run
 
 step "tests"
 cargo test --workspace --exclude predict-tests
+
+step "viewer: the windowed app under Xvfb for a few seconds (smoke test)"
+# The binary the viewer's CLI tests just built; it closes itself after --quit-after seconds and
+# fails if the window, the wgpu surface or a frame fails.
+timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" target/debug/viewer --quit-after 4
+
 # The end-to-end suites last (without doc tests: that crate has none), so the closing summary
 # lines are theirs.
 cargo test -p predict-tests --tests

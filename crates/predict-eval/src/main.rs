@@ -105,8 +105,6 @@ fn parse() -> Result<Option<Args>, String> {
     Ok(Some(a))
 }
 
-/// One scenario: a scene and the schedule driving the character over it.
-
 fn main() -> ExitCode {
     let args = match parse() {
         Ok(Some(a)) => a,
@@ -262,11 +260,11 @@ fn main() -> ExitCode {
             }
         }
     }
-    if let Some(path) = &args.json {
-        if let Err(e) = write_json(path, runs) {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
+    if let Some(path) = &args.json
+        && let Err(e) = write_json(path, runs)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
     }
     ExitCode::SUCCESS
 }
@@ -448,11 +446,11 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             }
         }
     }
-    if let Some(path) = &args.json {
-        if let Err(e) = write_json(path, runs) {
-            eprintln!("error: {e}");
-            return ExitCode::FAILURE;
-        }
+    if let Some(path) = &args.json
+        && let Err(e) = write_json(path, runs)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
     }
     ExitCode::SUCCESS
 }

@@ -424,7 +424,15 @@ impl Walker {
                     moving: m > 0.05,
                 };
                 let output = self.ik.update(&input, terrain, &config)?;
-                record(t, root, rig.hip_height, &legs, output, self.mode, &mut self.predicted)
+                record(
+                    t,
+                    root,
+                    rig.hip_height,
+                    &legs,
+                    output,
+                    self.mode,
+                    &mut self.predicted,
+                )
             }
             Driver::Take(take) => {
                 let clip = &take.clip;
@@ -459,7 +467,15 @@ impl Walker {
                     moving: true,
                 };
                 let output = self.ik.update(&input, terrain, &config)?;
-                record(t, root, rig.hip_height, &legs, output, self.mode, &mut self.predicted)
+                record(
+                    t,
+                    root,
+                    rig.hip_height,
+                    &legs,
+                    output,
+                    self.mode,
+                    &mut self.predicted,
+                )
             }
         };
         self.frame += 1;

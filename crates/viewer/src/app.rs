@@ -1,8 +1,8 @@
 //! The windowed viewer: eframe with the wgpu renderer; the 3D view is [`SceneRenderer`]'s
 //! offscreen texture shown as an egui image, with panels around it.
 
+use core::time::Duration;
 use std::path::PathBuf;
-use std::time::Duration;
 
 use egui::{Color32, Key, Sense, Ui};
 use predict_core::glam::Vec2;
@@ -47,12 +47,16 @@ pub struct ViewerApp {
     character_path: String,
     messages: Vec<String>,
     quit_after: Option<Duration>,
+    window_shot: Option<PathBuf>,
+    shot_done: std::sync::Arc<core::sync::atomic::AtomicBool>,
+    shot_requested: bool,
     started: std::time::Instant,
 }
 
 impl ViewerApp {
     /// The app over a simulation; `messages` are errors to show from the start (a bad file given
-    /// on the command line); `quit_after` closes the window after that long (smoke tests).
+    /// on the command line); `quit_after` closes the window after that long (smoke tests), first
+    /// saving the whole window to `window_shot` as PNG when given.
     #[must_use]
     pub fn new(
         cc: &eframe::CreationContext<'_>,
@@ -60,6 +64,7 @@ impl ViewerApp {
         layers: Layers,
         messages: Vec<String>,
         quit_after: Option<Duration>,
+        window_shot: Option<PathBuf>,
     ) -> Self {
         let renderer = cc
             .wgpu_render_state
@@ -78,6 +83,9 @@ impl ViewerApp {
             character_path: String::new(),
             messages,
             quit_after,
+            window_shot,
+            shot_done: std::sync::Arc::default(),
+            shot_requested: false,
             started: std::time::Instant::now(),
         }
     }
@@ -90,7 +98,11 @@ impl ViewerApp {
     fn controls(&mut self, ui: &mut Ui) {
         ui.heading("Playback");
         ui.horizontal(|ui| {
-            let label = if self.playback.paused { "▶ Play" } else { "⏸ Pause" };
+            let label = if self.playback.paused {
+                "Play"
+            } else {
+                "Pause"
+            };
             if ui.button(label).clicked() {
                 self.playback.paused = !self.playback.paused;
             }
@@ -130,7 +142,10 @@ impl ViewerApp {
             .selected_text(current.as_str())
             .show_ui(ui, |ui| {
                 for (scene, _) in predict_eval::scenarios() {
-                    if ui.selectable_label(scene.name == current, &scene.name).clicked() {
+                    if ui
+                        .selectable_label(scene.name == current, &scene.name)
+                        .clicked()
+                    {
                         chosen = Some(scene.name);
                     }
                 }
@@ -168,8 +183,7 @@ impl ViewerApp {
             }
         });
         if ui.button("Generated biped").clicked() {
-            self.live
-                .set_body(Body::Generated(predict_eval::sim::Character::generated()));
+            self.live.set_body(Body::generated());
         }
         ui.label(format!("character: {}", self.live.body.name()));
         if let Some(e) = &self.live.error {
@@ -262,7 +276,8 @@ impl ViewerApp {
             }
         };
         let response = ui.add(
-            egui::Image::new(egui::load::SizedTexture::new(id, size)).sense(Sense::click_and_drag()),
+            egui::Image::new(egui::load::SizedTexture::new(id, size))
+                .sense(Sense::click_and_drag()),
         );
         if response.dragged() {
             let d: Vec2 = Vec2::new(response.drag_delta().x, response.drag_delta().y);
@@ -282,7 +297,24 @@ impl eframe::App for ViewerApp {
         if let Some(limit) = self.quit_after
             && self.started.elapsed() >= limit
         {
-            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+            match &self.window_shot {
+                Some(path) if !self.shot_requested => {
+                    self.shot_requested = true;
+                    let (path, done) = (path.clone(), self.shot_done.clone());
+                    ui.ctx().request_screenshot(move |image| {
+                        let [w, h] = image.size;
+                        let rgba: Vec<u8> =
+                            image.pixels.iter().flat_map(|c| c.to_array()).collect();
+                        match crate::headless::write_png(&path, w as u32, h as u32, &rgba) {
+                            Ok(()) => println!("wrote {}", path.display()),
+                            Err(e) => eprintln!("error: {e}"),
+                        }
+                        done.store(true, core::sync::atomic::Ordering::Release);
+                    });
+                }
+                Some(_) if !self.shot_done.load(core::sync::atomic::Ordering::Acquire) => {}
+                _ => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close),
+            }
         }
         self.advance(ui);
         egui::Panel::left("config")

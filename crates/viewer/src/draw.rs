@@ -77,7 +77,14 @@ pub fn terrain_mesh(vertices: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vertex> {
 /// Appends one box (12 triangles) with face normals.
 fn solid_box(g: &mut Geometry, centre: Vec3, half: Vec3, rotation: Quat, color: [f32; 4]) {
     let axes = [rotation * Vec3::X, rotation * Vec3::Y, rotation * Vec3::Z];
-    for (axis, sign) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0), (2, 1.0), (2, -1.0)] {
+    for (axis, sign) in [
+        (0, 1.0),
+        (0, -1.0),
+        (1, 1.0),
+        (1, -1.0),
+        (2, 1.0),
+        (2, -1.0),
+    ] {
         let n = axes[axis] * sign;
         let (u, v) = (axes[(axis + 1) % 3], axes[(axis + 2) % 3]);
         let (hn, hu, hv) = (half[axis], half[(axis + 1) % 3], half[(axis + 2) % 3]);
@@ -156,7 +163,13 @@ fn sweep(g: &mut Geometry, s: &BoxSweep, toi: Option<f32>, color: [f32; 4], hit:
     let end = s.center + s.direction * s.max_distance;
     line(g, s.center, end, color);
     if let Some(t) = toi {
-        wire_box(g, s.center + s.direction * t, s.half_extents, s.rotation, hit);
+        wire_box(
+            g,
+            s.center + s.direction * t,
+            s.half_extents,
+            s.rotation,
+            hit,
+        );
     }
 }
 
@@ -170,7 +183,13 @@ pub fn character(g: &mut Geometry, frame: &Frame, color: [f32; 4]) {
     bone(g, l.hip, r.hip, 0.035, color);
     bone(g, mid, chest, 0.05, color);
     bone(g, chest, neck, 0.03, color);
-    solid_box(g, neck + Vec3::Y * 0.12, Vec3::splat(0.09), Quat::IDENTITY, color);
+    solid_box(
+        g,
+        neck + Vec3::Y * 0.12,
+        Vec3::splat(0.09),
+        Quat::IDENTITY,
+        color,
+    );
     for side in [-1.0f32, 1.0] {
         let shoulder = chest + Vec3::X * (0.19 * side);
         let elbow = shoulder + Vec3::new(0.03 * side, -0.28, 0.0);
@@ -256,7 +275,12 @@ fn prediction(g: &mut Geometry, live: &Live) {
                     Some(p) if p.hit => (s.center.y - p.height).max(0.0),
                     _ => s.max_distance,
                 };
-                line(g, s.center, s.center + s.direction * reach, palette::TRANSITION);
+                line(
+                    g,
+                    s.center,
+                    s.center + s.direction * reach,
+                    palette::TRANSITION,
+                );
             }
         }
         if let Some(plan) = &debug.plan {
@@ -304,12 +328,7 @@ fn reactive_traces(g: &mut Geometry, live: &Live, side: usize) {
             foot.raw_ankle.z,
         );
         let ray = Ray::new(top, Vec3::NEG_Y, config.trace_above + config.trace_below);
-        line(
-            g,
-            top,
-            top + Vec3::NEG_Y * ray.max_distance,
-            palette::TRACE,
-        );
+        line(g, top, top + Vec3::NEG_Y * ray.max_distance, palette::TRACE);
         if let Ok(Some(hit)) = live.scene.terrain.cast_ray(&ray) {
             cross(g, hit.point, 0.04, palette::HIT);
         }

@@ -146,7 +146,11 @@ pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<u8>), String> {
 #[must_use]
 pub fn difference(a: &[u8], b: &[u8], threshold: u8) -> (f64, f64) {
     assert_eq!(a.len(), b.len(), "images of different sizes");
-    let total: u64 = a.iter().zip(b).map(|(x, y)| u64::from(x.abs_diff(*y))).sum();
+    let total: u64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| u64::from(x.abs_diff(*y)))
+        .sum();
     let off = a
         .chunks_exact(4)
         .zip(b.chunks_exact(4))

@@ -17,7 +17,7 @@
 //! use viewer::{draw::Layers, camera::Orbit, headless, live::{Body, Live, LoadedScene}};
 //!
 //! let scene = LoadedScene::scenario("stairs_up_15cm")?;
-//! let body = Body::Generated(predict_eval::sim::Character::generated());
+//! let body = Body::generated();
 //! let mut live = Live::new(scene, body, Default::default(), 60);
 //! let gpu = viewer::render::Gpu::new()?;
 //! let shot = headless::render(&gpu, &mut live, 120, (640, 360), Layers::default(), Orbit::default())?;

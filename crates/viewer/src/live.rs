@@ -52,9 +52,10 @@ impl LoadedScene {
     pub fn gltf(path: &Path) -> Result<Self, String> {
         let (vertices, triangles) =
             predict_core::terrain::gltf_triangles(path).map_err(|e| e.to_string())?;
-        let name = path
-            .file_name()
-            .map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into());
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into(),
+        );
         Self::from_scene(
             Scene {
                 name,
@@ -82,12 +83,18 @@ impl LoadedScene {
 #[derive(Clone, Debug)]
 pub enum Body {
     /// The project's generated biped.
-    Generated(Character),
+    Generated(Box<Character>),
     /// A BVH take baked on the fly.
     Take(Take),
 }
 
 impl Body {
+    /// The generated biped.
+    #[must_use]
+    pub fn generated() -> Self {
+        Self::Generated(Box::new(Character::generated()))
+    }
+
     /// Loads a character file: a `.bvh` take (baked with curve-bake).
     ///
     /// # Errors
@@ -97,7 +104,9 @@ impl Body {
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
         match ext.as_deref() {
-            Some("bvh") => Take::from_bvh(path).map(Self::Take).map_err(|e| e.to_string()),
+            Some("bvh") => Take::from_bvh(path)
+                .map(Self::Take)
+                .map_err(|e| e.to_string()),
             _ => Err(format!(
                 "{}: not a character the viewer can load (a .bvh motion-capture take; glTF \
                  characters need curve-bake's glTF importer)",
@@ -382,7 +391,7 @@ impl Live {
                     self.error = None;
                     self.last[side] = frame;
                     self.histories[side].frames.push(frame);
-                    if self.histories[side].frames.len() % 15 == 0 {
+                    if self.histories[side].frames.len().is_multiple_of(15) {
                         self.histories[side].metrics = Some(self.measure(side));
                     }
                 }
@@ -420,7 +429,10 @@ impl Live {
             let target = if on { 1.0 } else { 0.0 };
             v + (target - v).clamp(-rate * dt, rate * dt)
         };
-        self.keys = (toward(self.keys.0, walk, 2.0), toward(self.keys.1, run, 2.5));
+        self.keys = (
+            toward(self.keys.0, walk, 2.0),
+            toward(self.keys.1, run, 2.5),
+        );
     }
 
     /// The evaluator's metrics over a side's frames so far.

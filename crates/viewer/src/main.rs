@@ -1,8 +1,8 @@
 //! `viewer`: the windowed debug visualiser, or a headless render to PNG.
 
+use core::time::Duration;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 use predict_core::config::PredictConfig;
 use viewer::camera::Orbit;
@@ -30,6 +30,7 @@ OPTIONS:
     --width W           headless: image width [1280]
     --height H          headless: image height [720]
     --quit-after S      windowed: close after S seconds (smoke tests)
+    --window-shot PATH  windowed: with --quit-after, save the whole window as PNG first
     -h, --help          this text
 ";
 
@@ -46,6 +47,7 @@ struct Args {
     width: u32,
     height: u32,
     quit_after: Option<f32>,
+    window_shot: Option<PathBuf>,
 }
 
 fn parse() -> Result<Option<Args>, String> {
@@ -62,12 +64,14 @@ fn parse() -> Result<Option<Args>, String> {
         width: 1280,
         height: 720,
         quit_after: None,
+        window_shot: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let mut value = |name: &str| it.next().ok_or_else(|| format!("{name} needs a value"));
-        fn number<T: std::str::FromStr>(name: &str, v: String) -> Result<T, String> {
-            v.parse().map_err(|_| format!("{name}: `{v}` is not a valid number"))
+        fn number<T: core::str::FromStr>(name: &str, v: String) -> Result<T, String> {
+            v.parse()
+                .map_err(|_| format!("{name}: `{v}` is not a valid number"))
         }
         match flag.as_str() {
             "-h" | "--help" => return Ok(None),
@@ -82,6 +86,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--screenshot" => a.screenshot = Some(value("--screenshot")?.into()),
             "--width" => a.width = number("--width", value("--width")?)?,
             "--height" => a.height = number("--height", value("--height")?)?,
+            "--window-shot" => a.window_shot = Some(value("--window-shot")?.into()),
             "--quit-after" => a.quit_after = Some(number("--quit-after", value("--quit-after")?)?),
             other => return Err(format!("unknown option `{other}` (see --help)")),
         }
@@ -100,6 +105,9 @@ fn parse() -> Result<Option<Args>, String> {
             "--width/--height: {}×{} is outside 1–8192",
             a.width, a.height
         ));
+    }
+    if a.window_shot.is_some() && a.quit_after.is_none() {
+        return Err("--window-shot needs --quit-after".into());
     }
     if a.quit_after.is_some_and(|s| !s.is_finite() || s < 0.0) {
         return Err("--quit-after: expected a non-negative number of seconds".into());
@@ -142,7 +150,7 @@ fn main() -> ExitCode {
             }
         }
     };
-    let generated = || Body::Generated(predict_eval::sim::Character::generated());
+    let generated = || Body::generated();
     let body = match &args.character {
         Some(path) => match Body::load(path) {
             Ok(b) => b,
@@ -177,12 +185,18 @@ fn main() -> ExitCode {
         ..eframe::NativeOptions::default()
     };
     let quit_after = args.quit_after.map(Duration::from_secs_f32);
+    let window_shot = args.window_shot.clone();
     let result = eframe::run_native(
         "predictive foot IK",
         options,
         Box::new(move |cc| {
             Ok(Box::new(viewer::app::ViewerApp::new(
-                cc, live, layers, messages, quit_after,
+                cc,
+                live,
+                layers,
+                messages,
+                quit_after,
+                window_shot,
             )))
         }),
     );

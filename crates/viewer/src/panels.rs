@@ -9,7 +9,7 @@ use predict_eval::metrics::Metrics;
 use crate::live::{Live, PREDICTIVE, REACTIVE};
 
 fn scalar(ui: &mut Ui, label: &str, value: &mut f32, speed: f32, unit: &str, hint: &str) -> bool {
-    ui.label(label).on_hover_text(hint);
+    let name = ui.label(label).on_hover_text(hint).id;
     let changed = ui
         .add(
             DragValue::new(value)
@@ -17,18 +17,20 @@ fn scalar(ui: &mut Ui, label: &str, value: &mut f32, speed: f32, unit: &str, hin
                 .range(0.0..=f32::MAX)
                 .suffix(unit),
         )
+        .labelled_by(name)
         .changed();
     ui.end_row();
     changed
 }
 
 fn vector(ui: &mut Ui, label: &str, v: &mut predict_core::glam::Vec3, hint: &str) -> bool {
-    ui.label(label).on_hover_text(hint);
+    let name = ui.label(label).on_hover_text(hint).id;
     let mut changed = false;
     ui.horizontal(|ui| {
         for (axis, c) in ["x", "y", "z"].iter().zip([&mut v.x, &mut v.y, &mut v.z]) {
             changed |= ui
                 .add(DragValue::new(c).speed(0.002).prefix(*axis).suffix(" m"))
+                .labelled_by(name)
                 .changed();
         }
     });
@@ -164,24 +166,27 @@ fn metric_rows(ui: &mut Ui, m: Option<&Metrics>) {
 
 /// The evaluator's metrics for the run so far, both modes.
 pub fn metrics_panel(ui: &mut Ui, live: &Live) {
-    Grid::new("metrics").num_columns(6).striped(true).show(ui, |ui| {
-        for h in [
-            "mode",
-            "pen. max mm",
-            "swing coll. frames",
-            "pelvis jerk m/s³",
-            "landing p95 cm",
-            "over-reach",
-        ] {
-            ui.strong(h);
-        }
-        ui.end_row();
-        for (side, name) in [(PREDICTIVE, "predictive"), (REACTIVE, "reactive")] {
-            ui.label(name);
-            metric_rows(ui, live.history(side).metrics.as_ref());
+    Grid::new("metrics")
+        .num_columns(6)
+        .striped(true)
+        .show(ui, |ui| {
+            for h in [
+                "mode",
+                "pen. max mm",
+                "swing coll. frames",
+                "pelvis jerk m/s³",
+                "landing p95 cm",
+                "over-reach",
+            ] {
+                ui.strong(h);
+            }
             ui.end_row();
-        }
-    });
+            for (side, name) in [(PREDICTIVE, "predictive"), (REACTIVE, "reactive")] {
+                ui.label(name);
+                metric_rows(ui, live.history(side).metrics.as_ref());
+                ui.end_row();
+            }
+        });
 }
 
 /// Timeline plots of the last seconds: remaining swing time per foot (the phase curves), sole
@@ -190,17 +195,24 @@ pub fn timeline(ui: &mut Ui, live: &Live, window_s: f32) {
     let foot = f64::from(live.config.foot_height_modify);
     let now = live.time();
     let from = now - window_s;
-    let series = |side: usize, f: &dyn Fn(&predict_eval::sim::Frame) -> f64| -> PlotPoints<'static> {
-        live.history(side)
-            .frames
-            .iter()
-            .filter(|fr| fr.time >= from)
-            .map(|fr| [f64::from(fr.time), f(fr)])
-            .collect()
-    };
+    let series =
+        |side: usize, f: &dyn Fn(&predict_eval::sim::Frame) -> f64| -> PlotPoints<'static> {
+            live.history(side)
+                .frames
+                .iter()
+                .filter(|fr| fr.time >= from)
+                .map(|fr| [f64::from(fr.time), f(fr)])
+                .collect()
+        };
     let colors = [
-        [Color32::from_rgb(40, 90, 220), Color32::from_rgb(30, 170, 90)],
-        [Color32::from_rgb(230, 120, 30), Color32::from_rgb(200, 50, 160)],
+        [
+            Color32::from_rgb(40, 90, 220),
+            Color32::from_rgb(30, 170, 90),
+        ],
+        [
+            Color32::from_rgb(230, 120, 30),
+            Color32::from_rgb(200, 50, 160),
+        ],
     ];
     let half = (ui.available_width() - 8.0) / 2.0;
     ui.horizontal(|ui| {
@@ -213,7 +225,11 @@ pub fn timeline(ui: &mut Ui, live: &Live, window_s: f32) {
                 .y_axis_label("height m")
                 .show(ui, |p| {
                     for side in [PREDICTIVE, REACTIVE] {
-                        let mode = if side == PREDICTIVE { "pred." } else { "react." };
+                        let mode = if side == PREDICTIVE {
+                            "pred."
+                        } else {
+                            "react."
+                        };
                         for (i, name) in ["left sole", "right sole"].iter().enumerate() {
                             p.line(
                                 Line::new(
@@ -251,8 +267,10 @@ pub fn timeline(ui: &mut Ui, live: &Live, window_s: f32) {
                 .x_axis_label("time s")
                 .y_axis_label("remaining swing s")
                 .show(ui, |p| {
-                    for (i, (points, name)) in
-                        phases.into_iter().zip(["left foot", "right foot"]).enumerate()
+                    for (i, (points, name)) in phases
+                        .into_iter()
+                        .zip(["left foot", "right foot"])
+                        .enumerate()
                     {
                         p.line(Line::new(name, points).color(colors[0][i]));
                     }

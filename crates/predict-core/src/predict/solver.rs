@@ -329,7 +329,9 @@ impl FootIk {
     /// `None` between swings and before the first prediction.
     #[must_use]
     pub fn pelvis_plan(&self) -> Option<(f32, f32)> {
-        self.pelvis.driver.map(|_| (self.pelvis.from, self.pelvis.to))
+        self.pelvis
+            .driver
+            .map(|_| (self.pelvis.from, self.pelvis.to))
     }
 
     /// The last frame's output.

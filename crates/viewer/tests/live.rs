@@ -1,0 +1,115 @@
+//! The viewer's simulation is the evaluator's: same frames, plus the forecast it draws.
+
+use predict_core::config::PredictConfig;
+use predict_eval::sim::{Character, Mode, simulate};
+use viewer::live::{Body, Live, LoadedScene, PREDICTIVE, REACTIVE};
+
+fn live(scenario: &str) -> Live {
+    let scene = LoadedScene::scenario(scenario).unwrap();
+    Live::new(scene, Body::generated(), PredictConfig::default(), 60)
+}
+
+#[test]
+fn both_sides_match_the_evaluator_frame_for_frame() {
+    let mut l = live("stairs_up_15cm");
+    for _ in 1..240 {
+        l.step();
+    }
+    let terrain = &l.scene.terrain;
+    let character = Character::generated();
+    for (side, mode) in [(PREDICTIVE, Mode::Predictive), (REACTIVE, Mode::Reactive)] {
+        let run = simulate(
+            terrain,
+            &character,
+            l.scene.schedule,
+            mode,
+            60,
+            4.0,
+            &PredictConfig::default(),
+        )
+        .unwrap();
+        assert_eq!(
+            l.history(side).frames.as_slice(),
+            &run.frames[..240],
+            "{mode:?}"
+        );
+    }
+}
+
+#[test]
+fn the_forecast_swing_ends_on_the_predicted_landing() {
+    let mut l = live("stairs_up_15cm");
+    let mut checked = 0;
+    for _ in 0..400 {
+        l.step();
+        let debug = l.walker(PREDICTIVE).output().debug;
+        for (foot, d) in debug.iter().enumerate().take(2) {
+            if d.in_swing && d.swing_progress == 0.0 {
+                let Some(plan) = d.plan else { continue };
+                let path = l.planned(foot);
+                assert!(path.len() > 5, "{} samples", path.len());
+                let end = *path.last().unwrap();
+                assert!(
+                    end.distance(plan.landing) < 0.01,
+                    "forecast ends at {end}, predicted landing {}",
+                    plan.landing
+                );
+                assert!(l.planned_pelvis().is_some());
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 6, "only {checked} swings checked");
+}
+
+#[test]
+fn the_run_restarts_at_its_end() {
+    let mut l = live("flat_run");
+    let duration = l.scene.schedule.duration();
+    let frames = (duration * 60.0) as usize + 5;
+    let mut restarted = false;
+    for _ in 0..frames {
+        let before = l.time();
+        l.step();
+        restarted |= l.time() < before;
+    }
+    assert!(restarted);
+    assert!(l.history(PREDICTIVE).frames.len() < 10);
+}
+
+#[test]
+fn bad_inputs_name_what_is_wrong() {
+    let e = LoadedScene::scenario("stairs_sideways").unwrap_err();
+    assert!(
+        e.contains("stairs_sideways") && e.contains("stairs_up_15cm"),
+        "{e}"
+    );
+    let e = LoadedScene::gltf("/nonexistent/terrain.glb".as_ref()).unwrap_err();
+    assert!(e.contains("/nonexistent/terrain.glb"), "{e}");
+    let e = Body::load("/tmp/hero.fbx".as_ref()).unwrap_err();
+    assert!(e.contains("/tmp/hero.fbx") && e.contains(".bvh"), "{e}");
+    let e = Body::load("/nonexistent/walk.bvh".as_ref()).unwrap_err();
+    assert!(e.contains("/nonexistent/walk.bvh"), "{e}");
+}
+
+#[test]
+fn a_bvh_take_walks_in_the_viewer() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets/mocap-bandai/walk_normal_001.bvh");
+    let body = Body::load(&path).unwrap();
+    let mut l = Live::new(
+        LoadedScene::scenario("flat").unwrap(),
+        body,
+        PredictConfig::default(),
+        60,
+    );
+    for _ in 0..120 {
+        l.step();
+    }
+    assert!(l.error.is_none());
+    assert!(
+        l.frame(PREDICTIVE).root.z > 1.0,
+        "{}",
+        l.frame(PREDICTIVE).root
+    );
+}
