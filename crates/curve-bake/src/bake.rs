@@ -8,24 +8,31 @@ use predict_core::curve::{Key, Vec3Curve};
 use predict_core::phase::{FootSwing, PhaseCurves};
 
 use crate::BakeError;
-use crate::bones::BoneMap;
+use crate::bones::{BoneMap, MappingFile};
 use crate::import::bvh::{Bvh, CENTIMETRES};
 use crate::phase::{ContactThresholds, PhaseReport, contacts, swings};
 
 /// How to bake.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BakeOptions {
-    /// Metres per file unit (BVH: centimetres by default).
-    pub unit: f32,
+    /// Metres per file unit; `None` takes the format's own: centimetres for BVH, metres for
+    /// glTF.
+    pub unit: Option<f32>,
     /// Contact detection thresholds.
     pub thresholds: ContactThresholds,
+    /// Samples per second for glTF animations (BVH takes keep their own frames).
+    pub sample_rate: f32,
+    /// Joint names overriding bone detection.
+    pub mapping: Option<MappingFile>,
 }
 
 impl Default for BakeOptions {
     fn default() -> Self {
         Self {
-            unit: CENTIMETRES,
+            unit: None,
             thresholds: ContactThresholds::default(),
+            sample_rate: 60.0,
+            mapping: None,
         }
     }
 }
@@ -97,15 +104,264 @@ pub fn classify(name: &str) -> (Gait, Direction) {
 /// foot completes a swing (a short take may leave one foot without any: its swing started
 /// before the take or ends after it).
 pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> {
-    let bvh = Bvh::load(path, options.unit)?;
-    let names: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
-    let bones = BoneMap::detect(&names, path)?;
+    let bvh = Bvh::load(path, options.unit.unwrap_or(CENTIMETRES))?;
+    let names: Vec<String> = bvh.joints.iter().map(|j| j.name.clone()).collect();
+    let parents: Vec<Option<usize>> = bvh.joints.iter().map(|j| j.parent).collect();
     let poses: Vec<Vec<(Vec3, Quat)>> = (0..bvh.frames.len()).map(|f| bvh.pose(f)).collect();
-    let dt = bvh.frame_time;
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("clip")
+        .to_string();
+    bake_sampled(
+        &Sampled {
+            path,
+            name: stem,
+            names,
+            parents,
+            poses,
+            dt: bvh.frame_time,
+            length: bvh.length(),
+        },
+        options,
+    )
+}
+
+/// One glTF animation's name and its bake.
+pub type AnimationBake = (String, Result<Baked, BakeError>);
+
+/// Bakes every animation of a glTF file (`.glb` / `.gltf`) that has a gait, each into one clip
+/// named after the animation, sampled at `options.sample_rate`. Clips whose root barely travels
+/// (game loops: the feet slide back under a root that stays put) are baked as looping, with
+/// the root velocity the stance feet imply; others as takes with their own root motion.
+///
+/// Returns one result per animation, in file order, so one bad animation (an idle, a dance)
+/// does not lose the others.
+///
+/// # Errors
+/// The outer error for an unreadable or malformed file or one without animations; inner errors
+/// name the animation (missing joints, no complete swing).
+pub fn bake_gltf(path: &Path, options: &BakeOptions) -> Result<Vec<AnimationBake>, BakeError> {
+    let file = crate::import::gltf::GltfClips::load(path)?;
+    let names: Vec<String> = file
+        .joint_names()
+        .iter()
+        .map(|s| (*s).to_string())
+        .collect();
+    let mut out = Vec::new();
+    for (a, anim) in file.animations.iter().enumerate() {
+        let result = (|| {
+            if !(anim.length > 0.0) {
+                return Err(BakeError::Phases {
+                    path: path.to_path_buf(),
+                    message: format!("animation {}: zero length", anim.name),
+                });
+            }
+            let rate = options.sample_rate.max(1.0);
+            let frames = (anim.length * rate).round().max(2.0) as usize;
+            let dt = anim.length / frames as f32;
+            let unit = options.unit.unwrap_or(1.0);
+            let poses: Vec<Vec<(Vec3, Quat)>> = (0..=frames)
+                .map(|f| {
+                    let all = file.pose(a, f as f32 * dt);
+                    file.joints
+                        .iter()
+                        .map(|&j| (all[j].0 * unit, all[j].1))
+                        .collect()
+                })
+                .collect();
+            let parents = file
+                .joints
+                .iter()
+                .map(|&j| {
+                    file.parent(j)
+                        .and_then(|p| file.joints.iter().position(|&k| k == p))
+                })
+                .collect();
+            bake_sampled(
+                &Sampled {
+                    path,
+                    name: anim.name.clone(),
+                    names: names.clone(),
+                    parents,
+                    poses,
+                    dt,
+                    length: anim.length,
+                },
+                options,
+            )
+            .map_err(|e| match e {
+                BakeError::Phases { path, message } => BakeError::Phases {
+                    path,
+                    message: format!("animation {}: {message}", anim.name),
+                },
+                other => other,
+            })
+        })();
+        out.push((anim.name.clone(), result));
+    }
+    Ok(out)
+}
+
+/// What baking one file gave: its clips, and the animations left out with the reason.
+#[derive(Debug)]
+pub struct FileBake {
+    /// Baked clips, in file order.
+    pub baked: Vec<Baked>,
+    /// Animations that could not be baked and were not asked for by name (an idle, a dance).
+    pub skipped: Vec<(String, BakeError)>,
+}
+
+/// Bakes a BVH take or the animations of a glTF file, chosen by extension. `only` names the
+/// glTF animations to bake (all when empty); a named one that fails is an error, as is a file
+/// none of whose animations bakes.
+///
+/// # Errors
+/// [`BakeError`] naming the file (and the animation).
+pub fn bake_file(
+    path: &Path,
+    options: &BakeOptions,
+    only: &[String],
+) -> Result<FileBake, BakeError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("bvh") => Ok(FileBake {
+            baked: vec![bake_bvh(path, options)?],
+            skipped: Vec::new(),
+        }),
+        Some("glb" | "gltf") => {
+            let all = bake_gltf(path, options)?;
+            if let Some(name) = only.iter().find(|n| !all.iter().any(|(a, _)| a == *n)) {
+                return Err(BakeError::Phases {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "no animation named `{name}`; the file has: {}",
+                        all.iter()
+                            .map(|(a, _)| a.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                });
+            }
+            let mut out = FileBake {
+                baked: Vec::new(),
+                skipped: Vec::new(),
+            };
+            for (name, result) in all {
+                let chosen = only.is_empty() || only.contains(&name);
+                match result {
+                    Ok(b) if chosen => out.baked.push(b),
+                    Err(e) if !only.is_empty() && chosen => return Err(e),
+                    Err(e) if only.is_empty() => out.skipped.push((name, e)),
+                    _ => {}
+                }
+            }
+            if out.baked.is_empty() {
+                return Err(BakeError::Phases {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "no animation could be baked: {}",
+                        out.skipped
+                            .iter()
+                            .map(|(n, e)| format!("{n} ({e})"))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    ),
+                });
+            }
+            Ok(out)
+        }
+        _ => Err(BakeError::Parse {
+            path: path.to_path_buf(),
+            line: 0,
+            message: "not a .bvh, .glb or .gltf file".into(),
+        }),
+    }
+}
+
+/// Joint world transforms sampled every `dt` from time 0 to `length` (the last sample at
+/// `length`).
+struct Sampled<'a> {
+    path: &'a Path,
+    name: String,
+    names: Vec<String>,
+    parents: Vec<Option<usize>>,
+    poses: Vec<Vec<(Vec3, Quat)>>,
+    dt: f32,
+    length: f32,
+}
+
+/// Component-wise median of horizontal vectors (`Vec3::ZERO` for none).
+fn median_xz(v: &mut [Vec3]) -> Vec3 {
+    if v.is_empty() {
+        return Vec3::ZERO;
+    }
+    let mid = v.len() / 2;
+    v.sort_by(|a, b| a.x.total_cmp(&b.x));
+    let x = v[mid].x;
+    v.sort_by(|a, b| a.z.total_cmp(&b.z));
+    Vec3::new(x, 0.0, v[mid].z)
+}
+
+/// Lift-offs and landings in a looping clip of `n` samples: contacts are read cyclically, so a
+/// swing across the loop seam is one swing.
+fn looping_swings(contact: &[bool], dt: f32, min_swing: f32) -> Vec<crate::phase::DetectedSwing> {
+    let n = contact.len();
+    let Some(start) = contact.iter().position(|&c| c) else {
+        return Vec::new();
+    };
+    // Rotate so the sequence starts in contact, and close it with that contact again.
+    let mut rotated: Vec<bool> = (0..n).map(|i| contact[(start + i) % n]).collect();
+    rotated.push(true);
+    let length = n as f32 * dt;
+    let shift = start as f32 * dt;
+    let mut out: Vec<_> = swings(&rotated, dt, min_swing)
+        .into_iter()
+        .map(|s| {
+            // Back to clip time; a swing lifting past the end wraps to the start.
+            let wrap = if s.lift_off + shift >= length {
+                length
+            } else {
+                0.0
+            };
+            crate::phase::DetectedSwing {
+                lift_off: s.lift_off + shift - wrap,
+                landing: s.landing + shift - wrap,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| a.lift_off.total_cmp(&b.lift_off));
+    out
+}
+
+fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeError> {
+    let path = s.path;
+    let names: Vec<&str> = s.names.iter().map(String::as_str).collect();
+    let poses = &s.poses;
+    let dt = s.dt;
+    let mut bones = match &options.mapping {
+        Some(m) => BoneMap::from_mapping(m, &names, path)?,
+        None => BoneMap::detect_with_parents(&names, Some(&s.parents), path)?,
+    };
+    let low = |j: usize| poses.iter().map(|p| p[j].0.y).fold(f32::INFINITY, f32::min);
+    if options.mapping.is_none()
+        && let Some(front) = BoneMap::front_legs(&names)
+    {
+        // A quadruped's hands reach the ground as its feet do; a biped's hang far above them.
+        let feet_low = low(bones.feet[0].ankle).min(low(bones.feet[1].ankle));
+        let hip = mean(poses, |p| p[bones.feet[0].hip].0.y);
+        let reach = (hip - feet_low).max(1e-3);
+        if front.iter().all(|f| low(f.ankle) < feet_low + 0.25 * reach) {
+            bones.feet.extend(front);
+        }
+    }
     // Heading: from the right hip to the left hip is the character's left; forward = left × up.
     // With +X left, +Y up and +Z forward, X × Y = Z: forward is left × up.
     let mut forward = Vec3::ZERO;
-    for p in &poses {
+    for p in poses {
         let left = p[bones.feet[0].hip].0 - p[bones.feet[1].hip].0;
         forward += Vec3::new(left.x, 0.0, left.z).cross(Vec3::Y);
     }
@@ -118,26 +374,76 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
     };
     let (l, r) = (bones.feet[0], bones.feet[1]);
     let legs = LegMeasures {
-        hip_height: mean(&poses, |p| (p[l.hip].0.y + p[r.hip].0.y) * 0.5),
-        hip_half_width: mean(&poses, |p| p[l.hip].0.distance(p[r.hip].0) * 0.5),
-        thigh: mean(&poses, |p| p[l.hip].0.distance(p[l.knee].0)),
-        shin: mean(&poses, |p| p[l.knee].0.distance(p[l.ankle].0)),
+        hip_height: mean(poses, |p| (p[l.hip].0.y + p[r.hip].0.y) * 0.5),
+        hip_half_width: mean(poses, |p| p[l.hip].0.distance(p[r.hip].0) * 0.5),
+        thigh: mean(poses, |p| p[l.hip].0.distance(p[l.knee].0)),
+        shin: mean(poses, |p| p[l.knee].0.distance(p[l.ankle].0)),
     };
-    let stem = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .unwrap_or("clip")
-        .to_string();
+    // World ankle and toe tracks; a missing toe is a point ahead of the ankle, fixed in the
+    // ankle's frame as it is when that foot is lowest (flat on the ground), 0.35 shin ahead.
+    let tracks: Vec<(Vec<Vec3>, Vec<Vec3>)> = bones
+        .feet
+        .iter()
+        .map(|leg| {
+            let ankle: Vec<Vec3> = poses.iter().map(|p| p[leg.ankle].0).collect();
+            let toe = match leg.toe {
+                Some(t) => poses.iter().map(|p| p[t].0).collect(),
+                None => {
+                    let flat = (0..poses.len())
+                        .min_by(|&a, &b| ankle[a].y.total_cmp(&ankle[b].y))
+                        .unwrap_or(0);
+                    let p = &poses[flat];
+                    let shin = p[leg.knee].0.distance(p[leg.ankle].0);
+                    let local = p[leg.ankle].1.inverse() * (forward * (0.35 * shin));
+                    poses
+                        .iter()
+                        .map(|p| p[leg.ankle].0 + p[leg.ankle].1 * local)
+                        .collect()
+                }
+            };
+            (ankle, toe)
+        })
+        .collect();
+    // Thresholds are for a human leg (hip to ankle about 0.85 m) and scale with the leg.
+    let scale = ((legs.thigh + legs.shin) / 0.85).clamp(0.1, 10.0);
+    // The ground under planted feet: zero for a take with root motion, the backward slide of
+    // the stance feet for an in-place loop.
+    let mut planted = Vec::new();
+    for (ankle, _) in &tracks {
+        let floor = ankle.iter().map(|v| v.y).fold(f32::INFINITY, f32::min);
+        for i in 1..ankle.len() {
+            if ankle[i].y - floor < options.thresholds.height * scale {
+                let v = (ankle[i] - ankle[i - 1]) / dt;
+                planted.push(Vec3::new(v.x, 0.0, v.z));
+            }
+        }
+    }
+    let ground = median_xz(&mut planted);
+    let travel = root_at(&poses[poses.len() - 1]) - root_at(&poses[0]);
+    let looping = travel.length() < 0.1 * scale;
+    // An in-place loop's stance feet often slide unevenly, so there contact is by height alone.
+    let thresholds = ContactThresholds {
+        height: options.thresholds.height * scale,
+        speed: if looping {
+            f32::INFINITY
+        } else {
+            options.thresholds.speed * scale
+        },
+        ..options.thresholds
+    };
     let mut feet = Vec::new();
     let mut report = PhaseReport::default();
     let mut lowest_ankle = Vec::new();
     let mut lowest_toe = Vec::new();
-    for (side, leg) in bones.feet.iter().enumerate() {
-        let ankle_w: Vec<Vec3> = poses.iter().map(|p| p[leg.ankle].0).collect();
-        let toe_w: Vec<Vec3> = poses.iter().map(|p| p[leg.toe].0).collect();
-        let c = contacts(&ankle_w, &toe_w, dt, &options.thresholds);
-        let s = swings(&c, dt, options.thresholds.min_swing);
-        report.swings.push(s);
+    for (side, (ankle_w, toe_w)) in tracks.iter().enumerate() {
+        let c = contacts(ankle_w, toe_w, dt, ground, &thresholds);
+        let found = if looping {
+            // The last sample repeats the first.
+            looping_swings(&c[..c.len() - 1], dt, options.thresholds.min_swing)
+        } else {
+            swings(&c, dt, options.thresholds.min_swing)
+        };
+        report.swings.push(found);
         let rel = |w: &[Vec3]| -> Vec<Key<Vec3>> {
             poses
                 .iter()
@@ -145,14 +451,14 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
                 .map(|(f, p)| Key::linear(f as f32 * dt, to_root * (w[f] - root_at(p))))
                 .collect()
         };
-        let ankle = rel(&ankle_w);
+        let ankle = rel(ankle_w);
         lowest_ankle.push(
             ankle
                 .iter()
                 .map(|k| k.value.y)
                 .fold(f32::INFINITY, f32::min),
         );
-        let toe = rel(&toe_w);
+        let toe = rel(toe_w);
         lowest_toe.push(toe.iter().map(|k| k.value.y).fold(f32::INFINITY, f32::min));
         let invalid = |e: predict_core::curve::CurveError| BakeError::Phases {
             path: path.to_path_buf(),
@@ -163,16 +469,21 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
             toe_root_space: Vec3Curve::new(toe).map_err(invalid)?,
         });
     }
-    if report.swings.iter().all(Vec::is_empty) {
+    if let Some(foot) = report.swings.iter().position(Vec::is_empty)
+        && (looping || report.swings.iter().all(Vec::is_empty))
+    {
         return Err(BakeError::Phases {
             path: path.to_path_buf(),
-            message: "no foot completes a swing inside the take".into(),
+            message: format!(
+                "foot {foot} never completes a swing (detected swings per foot: {:?})",
+                report.swings.iter().map(Vec::len).collect::<Vec<_>>()
+            ),
         });
     }
-    let length = bvh.length();
+    let length = s.length;
     let phases = PhaseCurves::new(
         length,
-        false,
+        looping,
         report
             .swings
             .iter()
@@ -187,18 +498,17 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let travel = root_at(&poses[poses.len() - 1]) - root_at(&poses[0]);
-    let (gait, by_words) = classify(&stem);
-    let direction = crate::layout::direction_of(&stem).unwrap_or(by_words);
+    let (gait, by_words) = classify(&s.name);
+    let direction = crate::layout::direction_of(&s.name).unwrap_or(by_words);
     let clip = Clip {
         schema_version: CLIP_SCHEMA_VERSION,
-        name: stem,
+        name: s.name.clone(),
         gait,
         direction,
         phases,
         feet,
         sync_markers: Vec::new(),
-        root_velocity: to_root * travel / length.max(1e-6),
+        root_velocity: to_root * (travel / length.max(1e-6) - ground),
     };
     clip.validate().map_err(|e| BakeError::Phases {
         path: path.to_path_buf(),
@@ -209,7 +519,7 @@ pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> 
         report,
         lowest_ankle,
         lowest_toe,
-        joints: names.iter().map(|s| (*s).to_string()).collect(),
+        joints: s.names.clone(),
         legs,
     })
 }

@@ -26,8 +26,11 @@ pub mod phase;
 
 use std::path::PathBuf;
 
-pub use bake::{BakeOptions, Baked, LegMeasures, bake_bvh, classify, read_clip, write_clip};
-pub use bones::{BoneMap, FootBones};
+pub use bake::{
+    BakeOptions, Baked, FileBake, LegMeasures, bake_bvh, bake_file, bake_gltf, classify, read_clip,
+    write_clip,
+};
+pub use bones::{BoneMap, FootBones, MappingFile};
 pub use phase::{ContactThresholds, PhaseReport};
 
 /// Everything that can go wrong baking a clip; every variant names the file.

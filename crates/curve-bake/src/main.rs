@@ -4,14 +4,14 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use curve_bake::{BakeError, BakeOptions, bake_bvh, write_clip};
+use curve_bake::{BakeError, BakeOptions, BoneMap, FileBake, bake_file, write_clip};
 
-const HELP: &str = "\
-curve-bake: bake locomotion takes into predict-core clip assets
+const HELP: &str = r#"curve-bake: bake locomotion takes into predict-core clip assets
 
 USAGE:
-    curve-bake inspect FILE.bvh...              joints, length and detected phases
-    curve-bake bake FILE.bvh... --out DIR       write DIR/<name>.clip.json for each take
+    curve-bake inspect FILE...                  joints, length and detected phases
+    curve-bake bake FILE... --out DIR           write DIR/<name>.clip.json for each take or
+                                                glTF animation
     curve-bake bake FILE.bvh... --layout        write the SPEC §2.3 layout beside each clip's
                                                 folder: <4th>_<2nd>_<1st>Curves/<1st>_<Dir>/
     curve-bake bind --map MAP.json --character TYPE --state STATE --gait walk|run --curves DIR
@@ -21,13 +21,26 @@ USAGE:
 OPTIONS (bake):
     --out DIR     output folder (created if missing)
     --force       replace existing outputs
-    --unit M      metres per file unit (default 0.01: centimetres)
+    --unit M      metres per file unit (default: 0.01 for BVH, 1 for glTF)
     --layout      write into the seed's folder layout instead of --out
 
-Phases are detected from the motion: a foot is planted while its heel or toe is within 5 cm
-of its lowest height and slower than 0.7 m/s. Takes are baked in parallel; each output is
-written atomically and an existing one is kept unless --force is given.
-";
+OPTIONS (bake, inspect):
+    --clip NAME   only this glTF animation (repeatable); default: every animation with a gait
+    --bones FILE  joint mapping (JSON) instead of detection:
+                  {"pelvis": "Hips", "feet": [{"hip": "UpperLegL", "knee": "LowerLegL",
+                   "ankle": "FootL", "toe": null}, {...right...}]}
+    --rate HZ     samples per second for glTF animations (default 60)
+
+FILE is a BVH take (.bvh) or a glTF file (.glb/.gltf): every animation of its first skin.
+Joints are detected by common naming (Foot_L, mixamorig:LeftFoot, FootL, leg_joint_L_3,
+b_LeftFoot01_…); a skeleton without toe joints gets a point 0.35 shin ahead of the ankle;
+a quadruped (its hands reach the ground) gets four feet: hind left, hind right, front left,
+front right. Phases are detected from the motion: a foot is planted while its heel or toe is
+within 5 cm of its lowest height and slower than 0.7 m/s relative to the planted feet (an
+in-place loop slides them back; such a clip is baked as looping, its root velocity the speed
+of that slide). Files are baked in parallel; each output is written atomically and an
+existing one is kept unless --force is given.
+"#;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -51,6 +64,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let mut layout = false;
     let mut bind = std::collections::BTreeMap::new();
     let mut options = BakeOptions::default();
+    let mut only: Vec<String> = Vec::new();
     let mut it = args[1..].iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -61,13 +75,27 @@ fn run(args: &[String]) -> Result<(), String> {
                 let v = it.next().ok_or(format!("{k} needs a value"))?;
                 bind.insert(k.trim_start_matches("--").to_string(), v.clone());
             }
-            "--unit" => {
-                let v = it.next().ok_or("--unit needs a number")?;
-                options.unit = v
+            "--clip" => only.push(it.next().ok_or("--clip needs an animation name")?.clone()),
+            "--bones" => {
+                let f = PathBuf::from(it.next().ok_or("--bones needs a file")?);
+                options.mapping = Some(BoneMap::read_mapping(&f).map_err(|e| e.to_string())?);
+            }
+            "--rate" => {
+                let v = it.next().ok_or("--rate needs a number")?;
+                options.sample_rate = v
                     .parse()
                     .ok()
-                    .filter(|u: &f32| u.is_finite() && *u > 0.0)
-                    .ok_or(format!("--unit: `{v}` is not a positive number"))?;
+                    .filter(|u: &f32| u.is_finite() && *u >= 1.0 && *u <= 1000.0)
+                    .ok_or(format!("--rate: `{v}` is not between 1 and 1000"))?;
+            }
+            "--unit" => {
+                let v = it.next().ok_or("--unit needs a number")?;
+                options.unit = Some(
+                    v.parse()
+                        .ok()
+                        .filter(|u: &f32| u.is_finite() && *u > 0.0)
+                        .ok_or(format!("--unit: `{v}` is not a positive number"))?,
+                );
             }
             "-h" | "--help" => {
                 print!("{HELP}");
@@ -89,31 +117,12 @@ fn run(args: &[String]) -> Result<(), String> {
                 return Err("inspect needs at least one file".into());
             }
             for f in &files {
-                let b = bake_bvh(f, &options).map_err(|e| e.to_string())?;
-                println!(
-                    "{}: {} joints, {:.3} s, gait {:?}, direction {}",
-                    f.display(),
-                    b.joints.len(),
-                    b.clip.length(),
-                    b.clip.gait,
-                    b.clip.direction
-                );
-                println!(
-                    "  root velocity (root space) {:.2} m/s",
-                    b.clip.root_velocity
-                );
-                for (foot, swings) in b.report.swings.iter().enumerate() {
-                    let side = if foot == 0 { "left" } else { "right" };
-                    println!("  {side} foot: {} swings", swings.len());
-                    println!("    {:>8} {:>8} {:>8}", "lift s", "land s", "swing s");
-                    for s in swings {
-                        println!(
-                            "    {:>8.3} {:>8.3} {:>8.3}",
-                            s.lift_off,
-                            s.landing,
-                            s.landing - s.lift_off
-                        );
-                    }
+                let file = bake_file(f, &options, &only).map_err(|e| e.to_string())?;
+                for b in &file.baked {
+                    print_inspection(f, b);
+                }
+                for (name, e) in &file.skipped {
+                    println!("{}: animation {name} skipped: {e}", f.display());
                 }
             }
             Ok(())
@@ -149,27 +158,39 @@ fn run(args: &[String]) -> Result<(), String> {
             if !layout {
                 std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
             }
-            let results: Vec<Result<PathBuf, BakeError>> = std::thread::scope(|scope| {
+            type Outcome = Result<(Vec<PathBuf>, FileBake), BakeError>;
+            let results: Vec<Outcome> = std::thread::scope(|scope| {
                 let handles: Vec<_> = files
                     .iter()
                     .map(|f| {
                         let out = &out;
-                        scope.spawn(move || {
-                            let baked = bake_bvh(f, &options)?;
-                            let dir = if layout {
-                                let d =
-                                    curve_bake::layout::direction_folder(f, baked.clip.direction)?;
-                                std::fs::create_dir_all(&d).map_err(|source| BakeError::Io {
-                                    path: d.clone(),
-                                    source,
-                                })?;
-                                d
-                            } else {
-                                out.clone()
-                            };
-                            let target = dir.join(format!("{}.clip.json", baked.clip.name));
-                            write_clip(&baked.clip, &target, force)?;
-                            Ok(target)
+                        let (options, only) = (&options, &only);
+                        scope.spawn(move || -> Result<(Vec<PathBuf>, FileBake), BakeError> {
+                            let mut file = bake_file(f, options, only)?;
+                            let mut written = Vec::new();
+                            for baked in &file.baked {
+                                let dir = if layout {
+                                    let d = curve_bake::layout::direction_folder(
+                                        f,
+                                        baked.clip.direction,
+                                    )?;
+                                    std::fs::create_dir_all(&d).map_err(|source| {
+                                        BakeError::Io {
+                                            path: d.clone(),
+                                            source,
+                                        }
+                                    })?;
+                                    d
+                                } else {
+                                    out.clone()
+                                };
+                                let name = baked.clip.name.replace(['/', '\\'], "_");
+                                let target = dir.join(format!("{name}.clip.json"));
+                                write_clip(&baked.clip, &target, force)?;
+                                written.push(target);
+                            }
+                            file.baked.clear();
+                            Ok((written, file))
                         })
                     })
                     .collect();
@@ -181,7 +202,18 @@ fn run(args: &[String]) -> Result<(), String> {
             let mut failed = 0;
             for (i, r) in results.iter().enumerate() {
                 match r {
-                    Ok(p) => eprintln!("[{}/{}] wrote {}", i + 1, results.len(), p.display()),
+                    Ok((paths, file)) => {
+                        for p in paths {
+                            eprintln!("[{}/{}] wrote {}", i + 1, results.len(), p.display());
+                        }
+                        for (name, e) in &file.skipped {
+                            eprintln!(
+                                "[{}/{}] skipped animation {name}: {e}",
+                                i + 1,
+                                results.len()
+                            );
+                        }
+                    }
                     Err(e) => {
                         eprintln!("[{}/{}] error: {e}", i + 1, results.len());
                         failed += 1;
@@ -189,11 +221,46 @@ fn run(args: &[String]) -> Result<(), String> {
                 }
             }
             if failed > 0 {
-                Err(format!("{failed} of {} takes failed", results.len()))
+                Err(format!("{failed} of {} files failed", results.len()))
             } else {
                 Ok(())
             }
         }
         other => Err(format!("unknown command `{other}` (see curve-bake help)")),
+    }
+}
+
+fn print_inspection(f: &std::path::Path, b: &curve_bake::Baked) {
+    println!(
+        "{}: {} joints, clip {}, {:.3} s{}, gait {:?}, direction {}",
+        f.display(),
+        b.joints.len(),
+        b.clip.name,
+        b.clip.length(),
+        if b.clip.phases.is_looping() {
+            " (loop)"
+        } else {
+            ""
+        },
+        b.clip.gait,
+        b.clip.direction
+    );
+    println!(
+        "  root velocity (root space) {:.2} m/s",
+        b.clip.root_velocity
+    );
+    let names = ["left", "right", "front left", "front right"];
+    for (foot, swings) in b.report.swings.iter().enumerate() {
+        let side = names.get(foot).copied().unwrap_or("other");
+        println!("  {side} foot: {} swings", swings.len());
+        println!("    {:>8} {:>8} {:>8}", "lift s", "land s", "swing s");
+        for s in swings {
+            println!(
+                "    {:>8.3} {:>8.3} {:>8.3}",
+                s.lift_off,
+                s.landing,
+                s.landing - s.lift_off
+            );
+        }
     }
 }

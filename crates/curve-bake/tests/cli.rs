@@ -172,3 +172,48 @@ fn cli_layout_and_bind() {
         .unwrap();
     assert!(!missing.status.success() && String::from_utf8_lossy(&missing.stderr).contains("RB"));
 }
+
+#[test]
+fn cli_bakes_every_gait_of_a_gltf_and_reports_the_rest() {
+    let exe = env!("CARGO_BIN_EXE_curve-bake");
+    let dir = tempdir("gltf");
+    let fox =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/characters/Fox.glb");
+    let out = std::process::Command::new(exe)
+        .args(["bake", "--unit", "0.01", "--out"])
+        .arg(&dir)
+        .arg(&fox)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("skipped animation Survey"), "{err}");
+    for clip in ["Walk", "Run"] {
+        let path = dir.join(format!("{clip}.clip.json"));
+        let baked = curve_bake::read_clip(&path).unwrap();
+        assert_eq!(baked.feet.len(), 4);
+    }
+    let out = std::process::Command::new(exe)
+        .args(["inspect", "--unit", "0.01", "--clip", "Walk"])
+        .arg(&fox)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(
+        text.contains("clip Walk") && text.contains("(loop)") && text.contains("front right foot"),
+        "{text}"
+    );
+    // An animation that is not there: exit 1, the message lists what is.
+    let out = std::process::Command::new(exe)
+        .args(["inspect", "--clip", "Trot"])
+        .arg(&fox)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("Trot") && err.contains("Survey, Walk, Run"),
+        "{err}"
+    );
+}

@@ -1,3 +1,4 @@
 //! Importers: each gives joint world positions per sample time.
 
 pub mod bvh;
+pub mod gltf;

@@ -49,9 +49,17 @@ pub struct PhaseReport {
     pub swings: Vec<Vec<DetectedSwing>>,
 }
 
-/// Contact flags of one foot from its ankle and toe world positions, `dt` seconds apart.
+/// Contact flags of one foot from its ankle and toe world positions, `dt` seconds apart. Speeds
+/// are measured against `ground`, the horizontal velocity of planted feet (zero for a take
+/// with root motion; the backward slide of the stance feet for an in-place loop).
 #[must_use]
-pub fn contacts(ankle: &[Vec3], toe: &[Vec3], dt: f32, t: &ContactThresholds) -> Vec<bool> {
+pub fn contacts(
+    ankle: &[Vec3],
+    toe: &[Vec3],
+    dt: f32,
+    ground: Vec3,
+    t: &ContactThresholds,
+) -> Vec<bool> {
     let low = |p: &[Vec3]| p.iter().map(|v| v.y).fold(f32::INFINITY, f32::min);
     let (la, lt) = (low(ankle), low(toe));
     let speed = |p: &[Vec3], i: usize| {
@@ -60,7 +68,7 @@ pub fn contacts(ankle: &[Vec3], toe: &[Vec3], dt: f32, t: &ContactThresholds) ->
         } else {
             (p[i - 1], p[i])
         };
-        Vec3::new(b.x - a.x, 0.0, b.z - a.z).length() / dt
+        (Vec3::new(b.x - a.x, 0.0, b.z - a.z) / dt - Vec3::new(ground.x, 0.0, ground.z)).length()
     };
     let mut c: Vec<bool> = (0..ankle.len())
         .map(|i| {

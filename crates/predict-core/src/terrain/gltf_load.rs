@@ -131,7 +131,7 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
         message,
     };
     let gltf = gltf::Gltf::open(path).map_err(|e| read_err(e.to_string()))?;
-    let buffers = load_buffers(&gltf, path).map_err(read_err)?;
+    let buffers = gltf_buffers(&gltf, path).map_err(read_err)?;
     let doc = &gltf.document;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
@@ -227,9 +227,13 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
     Ok((vertices, triangles))
 }
 
-/// The binary data of every buffer: the GLB's own chunk, a data URI, or a file beside the glTF.
-/// (Textures are never read: terrain needs geometry only.)
-fn load_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, String> {
+/// The binary data of every buffer of a parsed glTF file at `path`: the GLB's own chunk, a data
+/// URI, or a file beside the glTF, indexed as `gltf.buffers()`. Images are never read (no image
+/// decoder is linked). `curve-bake` reads animation data through this too.
+///
+/// # Errors
+/// A message naming the buffer when it is missing, undecodable or shorter than declared.
+pub fn gltf_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, String> {
     use base64::Engine as _;
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     let mut out = Vec::new();

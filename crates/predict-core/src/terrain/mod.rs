@@ -35,7 +35,7 @@ use core::fmt;
 pub use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
-pub use gltf_load::{GltfTerrainError, gltf_triangles, load_gltf_terrain};
+pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
 pub use query::{BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, ProfileQuery, Ray, RayHit, SweepHit};
 
 /// Static triangle terrain that answers the predictor's queries.
