@@ -24,6 +24,9 @@ OPTIONS:
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
                         generated biped (repeatable); each take plays once over each scene
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
+    --character FILE    a glTF biped (.glb/.gltf) instead of the generated one: its walk and
+                        run animations baked on the fly (see curve-bake), over every scene
+    --unit M            metres per unit of the --character file (default 1)
     --terrain FILE.glb  also run on this glTF terrain (repeatable; then only these unless
                         --scenario is given); the character walks along +Z from the origin
     --plot DIR          also write DIR/<scenario>_<fps>hz.png: pelvis and sole heights over
@@ -42,6 +45,8 @@ struct Args {
     list: bool,
     markdown: bool,
     takes: Vec<PathBuf>,
+    character: Option<PathBuf>,
+    unit: Option<f32>,
     write_assets: Option<PathBuf>,
     terrains: Vec<PathBuf>,
     plot: Option<PathBuf>,
@@ -56,6 +61,8 @@ fn parse() -> Result<Option<Args>, String> {
         list: false,
         markdown: false,
         takes: Vec::new(),
+        character: None,
+        unit: None,
         write_assets: None,
         terrains: Vec::new(),
         plot: None,
@@ -96,6 +103,16 @@ fn parse() -> Result<Option<Args>, String> {
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
+            "--character" => a.character = Some(PathBuf::from(value("--character")?)),
+            "--unit" => {
+                let v = value("--unit")?;
+                a.unit = Some(
+                    v.parse()
+                        .ok()
+                        .filter(|u: &f32| u.is_finite() && *u > 0.0)
+                        .ok_or(format!("--unit: `{v}` is not a positive number"))?,
+                );
+            }
             "--plot" => a.plot = Some(PathBuf::from(value("--plot")?)),
             "--terrain" => a.terrains.push(PathBuf::from(value("--terrain")?)),
             "--write-assets" => a.write_assets = Some(PathBuf::from(value("--write-assets")?)),
@@ -183,8 +200,17 @@ fn main() -> ExitCode {
         );
         return ExitCode::from(2);
     }
-    let character = Character::generated();
-    let config = PredictConfig::default();
+    let character = match &args.character {
+        Some(path) => match Character::from_gltf(path, args.unit) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        },
+        None => Character::generated(),
+    };
+    let config = character.config();
     let mut runs = Vec::new();
     if args.markdown {
         println!(

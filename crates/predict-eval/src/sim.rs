@@ -63,6 +63,82 @@ impl Character {
     }
 }
 
+impl Character {
+    /// The predictor's configuration for this character: the defaults (sized for a human foot),
+    /// with the ankle height above the sole — `foot_height_modify`, and the foot box's height —
+    /// taken from the character's own legs.
+    #[must_use]
+    pub fn config(&self) -> PredictConfig {
+        let mut c = PredictConfig::default();
+        let ankle = self.rig.ankle_height.clamp(0.02, 0.5);
+        c.foot_height_modify = ankle;
+        c.foot_box_trace_half_size.x = ankle * 0.5;
+        c
+    }
+
+    /// A biped from a glTF file: its walk and run animations baked on the fly by `curve-bake`
+    /// (the first animation with each gait; a file without a run walks for both), its legs as
+    /// measured over the walk, and a standing clip made for those legs.
+    ///
+    /// # Errors
+    /// The bake's error naming the file, or a message when no animation walks or the character
+    /// does not have two feet (quadrupeds bake, but the evaluator drives bipeds).
+    pub fn from_gltf(path: &std::path::Path, unit: Option<f32>) -> Result<Self, String> {
+        let options = curve_bake::BakeOptions {
+            unit,
+            ..curve_bake::BakeOptions::default()
+        };
+        let file = curve_bake::bake_file(path, &options, &[]).map_err(|e| e.to_string())?;
+        let by_gait = |g: predict_core::clip::Gait| file.baked.iter().find(|b| b.clip.gait == g);
+        let walk = by_gait(predict_core::clip::Gait::Walk)
+            .or_else(|| file.baked.first())
+            .ok_or_else(|| format!("{}: no animation has a gait", path.display()))?;
+        let run = by_gait(predict_core::clip::Gait::Run).unwrap_or(walk);
+        if walk.clip.feet.len() != 2 || run.clip.feet.len() != 2 {
+            return Err(format!(
+                "{}: {} feet; the evaluator drives bipeds",
+                path.display(),
+                walk.clip.feet.len()
+            ));
+        }
+        let l = walk.legs;
+        let ankle_height = walk
+            .lowest_ankle
+            .iter()
+            .copied()
+            .fold(f32::INFINITY, f32::min);
+        let toe_height = walk
+            .lowest_toe
+            .iter()
+            .copied()
+            .fold(f32::INFINITY, f32::min);
+        // Ankle-to-toe reach at mid-stance of the left foot.
+        let stance = walk.clip.phases.swings(0).first().map_or(0.0, |s| {
+            s.lift_off + s.duration + 0.5 * (walk.clip.length() - s.duration)
+        });
+        let d = walk.clip.toe_root_space(0, stance) - walk.clip.ankle_root_space(0, stance);
+        let rig = Rig {
+            hip_height: l.hip_height,
+            hip_half_width: l.hip_half_width,
+            thigh: l.thigh,
+            shin: l.shin,
+            ankle_height: ankle_height.max(0.0),
+            toe_length: Vec3::new(d.x, 0.0, d.z).length(),
+            toe_height: toe_height.max(0.0),
+        };
+        let name = path
+            .file_stem()
+            .map_or_else(|| "gltf".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(Self {
+            name,
+            rig,
+            idle: gait::make_idle(&rig),
+            walk: walk.clip.clone(),
+            run: run.clip.clone(),
+        })
+    }
+}
+
 /// How the character moves over time: movement (0 idle, 1 moving) and gait (0 walk, 1 run)
 /// weights as functions of time.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -173,7 +173,8 @@ impl ViewerApp {
         });
         ui.horizontal(|ui| {
             ui.add(
-                egui::TextEdit::singleline(&mut self.character_path).hint_text("character .bvh"),
+                egui::TextEdit::singleline(&mut self.character_path)
+                    .hint_text("character .bvh / .glb"),
             );
             if ui.button("Load").clicked() {
                 match Body::load(&PathBuf::from(&self.character_path)) {

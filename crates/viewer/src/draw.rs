@@ -173,35 +173,39 @@ fn sweep(g: &mut Geometry, s: &BoxSweep, toi: Option<f32>, color: [f32; 4], hit:
     }
 }
 
-/// One character from a frame's joints: pelvis, spine and head fixed above the hips, legs as
-/// solved (hip, knee, ankle), feet tilted to the ground.
-pub fn character(g: &mut Geometry, frame: &Frame, color: [f32; 4]) {
+/// One character from a frame's joints: pelvis, spine and head fixed above the hips (sized for
+/// a leg of `leg` metres, hip to ankle), legs as solved (hip, knee, ankle), feet tilted to the
+/// ground.
+pub fn character(g: &mut Geometry, frame: &Frame, leg: f32, color: [f32; 4]) {
+    let k = (leg / 0.93).clamp(0.1, 10.0);
     let [l, r] = &frame.feet;
     let mid = (l.hip + r.hip) * 0.5;
-    let chest = mid + Vec3::Y * 0.48;
-    let neck = chest + Vec3::Y * 0.1;
-    bone(g, l.hip, r.hip, 0.035, color);
-    bone(g, mid, chest, 0.05, color);
-    bone(g, chest, neck, 0.03, color);
-    solid_box(
-        g,
-        neck + Vec3::Y * 0.12,
-        Vec3::splat(0.09),
-        Quat::IDENTITY,
-        color,
-    );
+    let chest = mid + Vec3::Y * (0.48 * k);
+    let neck = chest + Vec3::Y * (0.1 * k);
+    bone(g, l.hip, r.hip, 0.035 * k, color);
+    bone(g, mid, chest, 0.05 * k, color);
+    bone(g, chest, neck, 0.03 * k, color);
+    let head = neck + Vec3::Y * (0.12 * k);
+    solid_box(g, head, Vec3::splat(0.09 * k), Quat::IDENTITY, color);
+    let half = (l.hip - r.hip).length() * 0.5;
     for side in [-1.0f32, 1.0] {
-        let shoulder = chest + Vec3::X * (0.19 * side);
-        let elbow = shoulder + Vec3::new(0.03 * side, -0.28, 0.0);
-        bone(g, chest, shoulder, 0.03, color);
-        bone(g, shoulder, elbow, 0.028, color);
-        bone(g, elbow, elbow + Vec3::new(0.0, -0.25, 0.04), 0.025, color);
+        let shoulder = chest + Vec3::X * ((half + 0.09 * k) * side);
+        let elbow = shoulder + Vec3::new(0.03 * side, -0.28, 0.0) * k;
+        bone(g, chest, shoulder, 0.03 * k, color);
+        bone(g, shoulder, elbow, 0.028 * k, color);
+        bone(
+            g,
+            elbow,
+            elbow + Vec3::new(0.0, -0.25, 0.04) * k,
+            0.025 * k,
+            color,
+        );
     }
     for foot in &frame.feet {
-        bone(g, foot.hip, foot.knee, 0.04, color);
-        bone(g, foot.knee, foot.ankle, 0.035, color);
+        bone(g, foot.hip, foot.knee, 0.04 * k, color);
+        bone(g, foot.knee, foot.ankle, 0.035 * k, color);
         let toe = foot.ankle + foot.tilt * (foot.toe - foot.raw_ankle);
-        bone(g, foot.ankle, toe, 0.03, color);
+        bone(g, foot.ankle, toe, 0.03 * k, color);
     }
 }
 
@@ -217,12 +221,14 @@ pub fn scene(g: &mut Geometry, live: &Live, layers: Layers) {
             palette::REACTIVE_BODY
         }
     };
-    character(g, live.frame(main), body_color(main));
+    let rig = live.body.rig();
+    let leg = rig.thigh + rig.shin;
+    character(g, live.frame(main), leg, body_color(main));
     g.ghost_from = g.triangles.len();
     if layers.both {
         let mut c = body_color(other);
         c[3] = 0.35;
-        character(g, live.frame(other), c);
+        character(g, live.frame(other), leg, c);
     }
     if layers.debug {
         if main == PREDICTIVE {

@@ -82,8 +82,8 @@ impl LoadedScene {
 /// Who walks: the generated biped (blended idle/walk/run) or a motion-capture take.
 #[derive(Clone, Debug)]
 pub enum Body {
-    /// The project's generated biped.
-    Generated(Box<Character>),
+    /// A biped driven by its walk and run clips: the generated one, or a glTF character.
+    Biped(Box<Character>),
     /// A BVH take baked on the fly.
     Take(Take),
 }
@@ -92,10 +92,11 @@ impl Body {
     /// The generated biped.
     #[must_use]
     pub fn generated() -> Self {
-        Self::Generated(Box::new(Character::generated()))
+        Self::Biped(Box::new(Character::generated()))
     }
 
-    /// Loads a character file: a `.bvh` take (baked with curve-bake).
+    /// Loads a character file: a `.bvh` take, or a `.glb`/`.gltf` biped whose walk and run
+    /// animations are baked on the fly (curve-bake).
     ///
     /// # Errors
     /// A message naming the file and what is wrong with it.
@@ -107,11 +108,22 @@ impl Body {
             Some("bvh") => Take::from_bvh(path)
                 .map(Self::Take)
                 .map_err(|e| e.to_string()),
+            Some("glb" | "gltf") => {
+                Character::from_gltf(path, None).map(|c| Self::Biped(Box::new(c)))
+            }
             _ => Err(format!(
-                "{}: not a character the viewer can load (a .bvh motion-capture take; glTF \
-                 characters need curve-bake's glTF importer)",
+                "{}: not a character the viewer can load (a .bvh take, or a .glb/.gltf biped)",
                 path.display()
             )),
+        }
+    }
+
+    /// The predictor's configuration sized for this character's feet.
+    #[must_use]
+    pub fn config(&self) -> PredictConfig {
+        match self {
+            Self::Biped(c) => c.config(),
+            Self::Take(_) => PredictConfig::default(),
         }
     }
 
@@ -119,7 +131,7 @@ impl Body {
     #[must_use]
     pub fn name(&self) -> &str {
         match self {
-            Self::Generated(c) => &c.name,
+            Self::Biped(c) => &c.name,
             Self::Take(t) => &t.name,
         }
     }
@@ -128,7 +140,7 @@ impl Body {
     #[must_use]
     pub fn rig(&self) -> predict_eval::gait::Rig {
         match self {
-            Self::Generated(c) => c.rig,
+            Self::Biped(c) => c.rig,
             Self::Take(t) => t.rig,
         }
     }
@@ -212,7 +224,7 @@ impl Live {
 
     fn walkers(scene: &LoadedScene, body: &Body) -> [Walker; 2] {
         let (from, to) = match body {
-            Body::Generated(_) => (-1.0, PATH_END + 2.0),
+            Body::Biped(_) => (-1.0, PATH_END + 2.0),
             Body::Take(t) => {
                 let reach = t.clip.root_velocity.length() * t.clip.length() + 2.0;
                 (-reach, reach)
@@ -250,8 +262,14 @@ impl Live {
         self.restart();
     }
 
-    /// Replaces the character and restarts.
+    /// Replaces the character and restarts, with the configuration sized for its feet (the
+    /// prediction toggle kept).
     pub fn set_body(&mut self, body: Body) {
+        let predict = self.config.is_apply_predict_ik;
+        self.config = PredictConfig {
+            is_apply_predict_ik: predict,
+            ..body.config()
+        };
         self.body = body;
         self.restart();
     }
@@ -300,7 +318,7 @@ impl Live {
     #[must_use]
     pub fn finished(&self) -> bool {
         match &self.body {
-            Body::Generated(_) => match self.control {
+            Body::Biped(_) => match self.control {
                 Control::Scripted => self.time() >= self.scene.schedule.duration(),
                 Control::Keyboard => self.walkers[PREDICTIVE].travelled().z >= PATH_END,
             },
@@ -331,7 +349,7 @@ impl Live {
 
     fn driver(&self, (move_weight, run_weight): (f32, f32)) -> Driver<'_> {
         match &self.body {
-            Body::Generated(character) => Driver::Gait {
+            Body::Biped(character) => Driver::Gait {
                 character,
                 move_weight,
                 run_weight,
@@ -379,7 +397,7 @@ impl Live {
         for side in [PREDICTIVE, REACTIVE] {
             let (move_weight, run_weight) = self.weights;
             let driver = match &self.body {
-                Body::Generated(character) => Driver::Gait {
+                Body::Biped(character) => Driver::Gait {
                     character,
                     move_weight,
                     run_weight,

@@ -20,7 +20,7 @@ With no options: a window on the generated stairs (15 cm risers) with the genera
 OPTIONS:
     --scenario NAME     one of the evaluator's scenarios (predict-eval --list) [stairs_up_15cm]
     --terrain FILE      a glTF terrain (.glb/.gltf) instead, walked
-    --character FILE    a BVH motion-capture take instead of the generated biped
+    --character FILE    a BVH take or a glTF biped (.glb/.gltf) instead of the generated biped
     --mode MODE         predictive, reactive, or both (the other one ghosted) [predictive]
     --no-debug          hide the prediction steps and reactive traces
     --fps N             simulation rate [60]
@@ -167,7 +167,7 @@ fn main() -> ExitCode {
     };
     let config = PredictConfig {
         is_apply_predict_ik: args.mode != "reactive",
-        ..PredictConfig::default()
+        ..body.config()
     };
     let layers = Layers {
         both: args.mode == "both",

@@ -113,3 +113,31 @@ fn a_bvh_take_walks_in_the_viewer() {
         l.frame(PREDICTIVE).root
     );
 }
+
+#[test]
+fn a_gltf_biped_walks_in_the_viewer() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets/characters/CesiumMan.glb");
+    let body = Body::load(&path).unwrap();
+    assert_eq!(body.name(), "CesiumMan");
+    let mut l = Live::new(
+        LoadedScene::scenario("stairs_up_15cm").unwrap(),
+        body,
+        PredictConfig::default(),
+        60,
+    );
+    for _ in 0..240 {
+        l.step();
+    }
+    assert!(l.error.is_none());
+    assert!(
+        l.frame(PREDICTIVE).root.z > 1.0,
+        "{}",
+        l.frame(PREDICTIVE).root
+    );
+    // The Fox bakes but has four feet: a clear error, not a panic.
+    let fox = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets/characters/Fox.glb");
+    let e = Body::load(&fox).unwrap_err();
+    assert!(e.contains("Fox.glb"), "{e}");
+}
