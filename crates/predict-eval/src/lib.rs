@@ -9,10 +9,13 @@
 //! - [`scenes`]: terrains for every scenario.
 //! - [`sim`]: the simulation.
 //! - [`export`]: the scenes as `.glb` files (`predict-eval --write-assets assets/terrain`).
+//! - [`character_glb`]: the biped as a skinned `.glb` with its clips
+//!   (`predict-eval --write-character assets/character/generated_biped.glb`).
 //! - [`plot`]: PNG plots of sole and pelvis heights, reactive against predictive.
 //! - [`metrics`]: penetration, swing collisions, float, skating, pelvis jerk, landing error,
 //!   reaction lead and over-reach.
 
+pub mod character_glb;
 pub mod export;
 pub mod gait;
 pub mod metrics;

@@ -33,6 +33,9 @@ OPTIONS:
                         time, reactive (warm colours) against predictive (cool), ground grey
     --write-assets DIR  write every scene as DIR/<name>.glb and exit (the committed
                         assets/terrain/ files are exactly this output)
+    --write-character FILE.glb
+                        write the generated biped as a skinned glTF with its idle, walk and
+                        run clips (six directions) and exit (assets/character/ holds it)
     --list              list the scenarios and exit
     -h, --help          this help
 ";
@@ -47,6 +50,7 @@ struct Args {
     takes: Vec<PathBuf>,
     character: Option<PathBuf>,
     unit: Option<f32>,
+    write_character: Option<PathBuf>,
     write_assets: Option<PathBuf>,
     terrains: Vec<PathBuf>,
     plot: Option<PathBuf>,
@@ -63,6 +67,7 @@ fn parse() -> Result<Option<Args>, String> {
         takes: Vec::new(),
         character: None,
         unit: None,
+        write_character: None,
         write_assets: None,
         terrains: Vec::new(),
         plot: None,
@@ -103,6 +108,9 @@ fn parse() -> Result<Option<Args>, String> {
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
+            "--write-character" => {
+                a.write_character = Some(PathBuf::from(value("--write-character")?));
+            }
             "--character" => a.character = Some(PathBuf::from(value("--character")?)),
             "--unit" => {
                 let v = value("--unit")?;
@@ -169,6 +177,18 @@ fn main() -> ExitCode {
             println!("{} ({})", s.name, sch.name());
         }
         return ExitCode::SUCCESS;
+    }
+    if let Some(path) = &args.write_character {
+        return match predict_eval::character_glb::write_character(path) {
+            Ok(()) => {
+                eprintln!("wrote {}", path.display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        };
     }
     if let Some(dir) = &args.write_assets {
         return match predict_eval::export::write_scenes(&scenes::all(), dir) {
