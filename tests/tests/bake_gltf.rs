@@ -61,6 +61,52 @@ fn assert_gait(clip: &Clip, feet: usize) {
     }
 }
 
+/// The checks on a baked biped loop: over two cycles the feet's lift-offs alternate; a
+/// walking swing takes 30–50 % of its cycle (when `share` is asked); at every detected landing
+/// the heel or toe is within 2 cm (scaled to the leg) of that foot's lowest height.
+fn assert_biped_phases(b: &curve_bake::Baked, share: bool) {
+    let clip = &b.clip;
+    let len = clip.length();
+    let mut lifts: Vec<(f32, usize)> = (0..2)
+        .flat_map(|f| {
+            clip.phases
+                .swings(f)
+                .iter()
+                .flat_map(move |s| [(s.lift_off, f), (s.lift_off + len, f)])
+        })
+        .collect();
+    lifts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in lifts.windows(2) {
+        assert_ne!(
+            w[0].1, w[1].1,
+            "{}: foot {} lifts twice in a row",
+            clip.name, w[0].1
+        );
+    }
+    let scale = (b.legs.thigh + b.legs.shin) / 0.85;
+    for f in 0..2 {
+        for s in clip.phases.swings(f) {
+            if share {
+                let p = s.duration / len;
+                assert!(
+                    (0.3..=0.5).contains(&p),
+                    "{} foot {f}: swing is {:.0} %",
+                    clip.name,
+                    p * 100.0
+                );
+            }
+            let t = (s.lift_off + s.duration).rem_euclid(len);
+            let heel = clip.ankle_root_space(f, t).y - b.lowest_ankle[f];
+            let ball = clip.toe_root_space(f, t).y - b.lowest_toe[f];
+            assert!(
+                heel.min(ball) <= 0.02 * scale,
+                "{} foot {f}: lands {heel} (heel) / {ball} (toe) above its lowest",
+                clip.name
+            );
+        }
+    }
+}
+
 #[test]
 fn robot_expressive_walk_and_run_bake_without_toe_joints() {
     let clips = bake(
@@ -84,6 +130,15 @@ fn robot_expressive_walk_and_run_bake_without_toe_joints() {
         assert!(d.z > 0.1, "{}: toe − ankle {d}", c.name);
     }
     assert!(run.root_velocity.z > walk.root_velocity.z);
+    let baked = bake_file(
+        &character("RobotExpressive.glb"),
+        &BakeOptions::default(),
+        &["Walking".to_string(), "Running".to_string()],
+    )
+    .unwrap();
+    for b in &baked.baked {
+        assert_biped_phases(b, b.clip.gait == Gait::Walk);
+    }
 }
 
 #[test]
@@ -100,6 +155,10 @@ fn cesium_man_walks_under_its_z_up_root() {
     // Y is up after the file's Z-up root: ankles stay near the floor, far below the hips.
     let y = c.ankle_root_space(0, 0.0).y;
     assert!((-0.05..0.4).contains(&y), "{y}");
+    // Not the 30–50 % share: CesiumMan's foot slides back while it rises, long before it moves
+    // forward, so its swing by foot motion is 50–58 % of the cycle (see BENCHMARKS.md).
+    let baked = bake_file(&character("CesiumMan.glb"), &BakeOptions::default(), &[]).unwrap();
+    assert_biped_phases(&baked.baked[0], false);
 }
 
 #[test]

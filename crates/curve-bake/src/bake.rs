@@ -10,7 +10,7 @@ use predict_core::phase::{FootSwing, PhaseCurves};
 use crate::BakeError;
 use crate::bones::{BoneMap, MappingFile};
 use crate::import::bvh::{Bvh, CENTIMETRES};
-use crate::phase::{ContactThresholds, PhaseReport, contacts, swings};
+use crate::phase::{ContactThresholds, PhaseReport, contacts, loop_contacts, swings};
 
 /// How to bake.
 #[derive(Clone, Debug, PartialEq)]
@@ -436,7 +436,14 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
     let mut lowest_ankle = Vec::new();
     let mut lowest_toe = Vec::new();
     for (side, (ankle_w, toe_w)) in tracks.iter().enumerate() {
-        let c = contacts(ankle_w, toe_w, dt, ground, &thresholds);
+        let c = if looping {
+            // Touch down within 2 cm (for a human leg) of the lowest height; stay planted up to
+            // a quarter of the leg: the heel may rise well before a stylised loop's toe-off.
+            let leg = legs.thigh + legs.shin;
+            loop_contacts(ankle_w, toe_w, dt, ground, 0.02 * scale, 0.25 * leg)
+        } else {
+            contacts(ankle_w, toe_w, dt, ground, &thresholds)
+        };
         let found = if looping {
             // The last sample repeats the first.
             looping_swings(&c[..c.len() - 1], dt, options.thresholds.min_swing)

@@ -35,10 +35,11 @@ FILE is a BVH take (.bvh) or a glTF file (.glb/.gltf): every animation of its fi
 Joints are detected by common naming (Foot_L, mixamorig:LeftFoot, FootL, leg_joint_L_3,
 b_LeftFoot01_…); a skeleton without toe joints gets a point 0.35 shin ahead of the ankle;
 a quadruped (its hands reach the ground) gets four feet: hind left, hind right, front left,
-front right. Phases are detected from the motion: a foot is planted while its heel or toe is
-within 5 cm of its lowest height and slower than 0.7 m/s relative to the planted feet (an
-in-place loop slides them back; such a clip is baked as looping, its root velocity the speed
-of that slide). Files are baked in parallel; each output is written atomically and an
+front right. Phases are detected from the motion: in a take, a foot is planted while its heel
+or toe is within 5 cm of its lowest height and slower than 0.7 m/s; in an in-place loop (the
+root stays put and the stance feet slide back; baked as looping, its root velocity the speed
+of that slide), from touch-down within 2 cm of the lowest height for as long as the foot keeps
+sliding back. Thresholds are for a human leg and scale with the character's. Files are baked in parallel; each output is written atomically and an
 existing one is kept unless --force is given.
 "#;
 

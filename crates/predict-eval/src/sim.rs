@@ -89,11 +89,21 @@ impl Character {
             ..curve_bake::BakeOptions::default()
         };
         let file = curve_bake::bake_file(path, &options, &[]).map_err(|e| e.to_string())?;
+        // A name that says the gait first (classification defaults unnamed motion to a walk:
+        // RobotExpressive's Death would do), then the classified gait.
+        let by_name = |word: &str| {
+            file.baked
+                .iter()
+                .find(|b| b.clip.name.to_ascii_lowercase().contains(word))
+        };
         let by_gait = |g: predict_core::clip::Gait| file.baked.iter().find(|b| b.clip.gait == g);
-        let walk = by_gait(predict_core::clip::Gait::Walk)
+        let walk = by_name("walk")
+            .or_else(|| by_gait(predict_core::clip::Gait::Walk))
             .or_else(|| file.baked.first())
             .ok_or_else(|| format!("{}: no animation has a gait", path.display()))?;
-        let run = by_gait(predict_core::clip::Gait::Run).unwrap_or(walk);
+        let run = by_name("run")
+            .or_else(|| by_gait(predict_core::clip::Gait::Run))
+            .unwrap_or(walk);
         if walk.clip.feet.len() != 2 || run.clip.feet.len() != 2 {
             return Err(format!(
                 "{}: {} feet; the evaluator drives bipeds",

@@ -96,6 +96,56 @@ pub fn contacts(
     c
 }
 
+/// Contact flags of one foot of an in-place loop, whose stance feet slide back at `ground`
+/// (horizontal velocity). With hysteresis: a contact begins when the heel or toe comes within
+/// `touch` of its lowest height while the foot no longer moves forward against the slide (its
+/// velocity along the travel direction, `−ground`, under a quarter of the slide's speed), and
+/// lasts while the foot keeps not moving forward and stays within `band`. Stylised loops slide
+/// their stance feet unevenly and let the heel rise long before toe-off, where one height and
+/// speed threshold would cut the stance short. Falls back to height alone (`touch`) when the loop
+/// does not slide (an idle). The last sample repeats the first.
+#[must_use]
+pub fn loop_contacts(
+    ankle: &[Vec3],
+    toe: &[Vec3],
+    dt: f32,
+    ground: Vec3,
+    touch: f32,
+    band: f32,
+) -> Vec<bool> {
+    let low = |p: &[Vec3]| p.iter().map(|v| v.y).fold(f32::INFINITY, f32::min);
+    let (la, lt) = (low(ankle), low(toe));
+    let flat = Vec3::new(ground.x, 0.0, ground.z);
+    let speed = flat.length();
+    let dir = -flat / speed.max(1e-6);
+    let n = ankle.len();
+    let within = |i: usize, h: f32| ankle[i].y - la < h || toe[i].y - lt < h;
+    if speed < 1e-3 || n < 3 {
+        return (0..n).map(|i| within(i, touch)).collect();
+    }
+    let still = |i: usize| {
+        // Central difference across the loop seam (sample n − 1 repeats sample 0).
+        let prev = if i == 0 { ankle[n - 2] } else { ankle[i - 1] };
+        let next = if i + 1 == n { ankle[1] } else { ankle[i + 1] };
+        ((next - prev) / (2.0 * dt)).dot(dir) < 0.25 * speed
+    };
+    // Two passes round the loop so the state at the seam is settled.
+    let mut out = vec![false; n];
+    let mut planted = false;
+    for k in 0..2 * n {
+        let i = k % n;
+        planted = if planted {
+            still(i) && within(i, band)
+        } else {
+            still(i) && within(i, touch)
+        };
+        if k >= n {
+            out[i] = planted;
+        }
+    }
+    out
+}
+
 /// Swings (lift-off and landing times) from contact flags; only swings that start and end
 /// inside the take and last at least `min_swing`.
 #[must_use]
