@@ -539,8 +539,9 @@ fn mean(poses: &[Vec<(Vec3, Quat)>], f: impl Fn(&Pose) -> f32) -> f32 {
     poses.iter().map(|p| f(p)).sum::<f32>() / poses.len().max(1) as f32
 }
 
-/// Writes `clip` as pretty JSON to `path` atomically (a temporary file, then a rename), refusing
-/// to replace an existing file unless `force`.
+/// Writes `clip` to `path` atomically (a temporary file, then a rename), refusing to replace an
+/// existing file unless `force`: the compact binary format when the name ends in `.bin`
+/// ([`crate::binary`]), pretty JSON otherwise.
 ///
 /// # Errors
 /// [`BakeError::Exists`] or [`BakeError::Io`].
@@ -550,27 +551,43 @@ pub fn write_clip(clip: &Clip, path: &Path, force: bool) -> Result<(), BakeError
             path: path.to_path_buf(),
         });
     }
-    let text = serde_json::to_string_pretty(clip).expect("clips serialise");
-    let tmp: PathBuf = path.with_extension("json.tmp");
+    let bytes = if path.extension().is_some_and(|e| e == "bin") {
+        crate::binary::encode(clip)
+    } else {
+        serde_json::to_vec_pretty(clip).expect("clips serialise")
+    };
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
     let io = |source| BakeError::Io {
         path: path.to_path_buf(),
         source,
     };
-    std::fs::write(&tmp, text).map_err(io)?;
+    std::fs::write(&tmp, bytes).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         io(e)
     })
 }
 
-/// Reads a clip written by [`write_clip`].
+/// Reads a clip written by [`write_clip`], in either format (the binary one by its magic).
 ///
 /// # Errors
-/// [`BakeError::Io`] or [`BakeError::Phases`] for JSON that is not a valid clip.
+/// [`BakeError::Io`] or [`BakeError::Phases`] for a file that is not a valid clip.
 pub fn read_clip(path: &Path) -> Result<Clip, BakeError> {
-    let text = std::fs::read_to_string(path).map_err(|source| BakeError::Io {
+    let bytes = std::fs::read(path).map_err(|source| BakeError::Io {
         path: path.to_path_buf(),
         source,
+    })?;
+    if crate::binary::is_binary(&bytes) {
+        return crate::binary::decode(&bytes).map_err(|message| BakeError::Phases {
+            path: path.to_path_buf(),
+            message,
+        });
+    }
+    let text = String::from_utf8(bytes).map_err(|_| BakeError::Phases {
+        path: path.to_path_buf(),
+        message: "neither a binary clip nor UTF-8 JSON".into(),
     })?;
     let clip: Clip = serde_json::from_str(&text).map_err(|e| BakeError::Phases {
         path: path.to_path_buf(),

@@ -19,6 +19,7 @@
 //! ```
 
 pub mod bake;
+pub mod binary;
 pub mod bones;
 pub mod import;
 pub mod layout;

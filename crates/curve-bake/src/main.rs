@@ -23,6 +23,7 @@ OPTIONS (bake):
     --force       replace existing outputs
     --unit M      metres per file unit (default: 0.01 for BVH, 1 for glTF)
     --layout      write into the seed's folder layout instead of --out
+    --binary      write the compact binary format (<name>.clip.bin) instead of JSON
 
 OPTIONS (bake, inspect):
     --clip NAME   only this glTF animation (repeatable); default: every animation with a gait
@@ -63,6 +64,7 @@ fn run(args: &[String]) -> Result<(), String> {
     let mut out: Option<PathBuf> = None;
     let mut force = false;
     let mut layout = false;
+    let mut binary = false;
     let mut bind = std::collections::BTreeMap::new();
     let mut options = BakeOptions::default();
     let mut only: Vec<String> = Vec::new();
@@ -72,6 +74,7 @@ fn run(args: &[String]) -> Result<(), String> {
             "--out" => out = Some(it.next().ok_or("--out needs a folder")?.into()),
             "--force" => force = true,
             "--layout" => layout = true,
+            "--binary" => binary = true,
             k @ ("--map" | "--character" | "--state" | "--gait" | "--curves") => {
                 let v = it.next().ok_or(format!("{k} needs a value"))?;
                 bind.insert(k.trim_start_matches("--").to_string(), v.clone());
@@ -186,7 +189,8 @@ fn run(args: &[String]) -> Result<(), String> {
                                     out.clone()
                                 };
                                 let name = baked.clip.name.replace(['/', '\\'], "_");
-                                let target = dir.join(format!("{name}.clip.json"));
+                                let ext = if binary { "bin" } else { "json" };
+                                let target = dir.join(format!("{name}.clip.{ext}"));
                                 write_clip(&baked.clip, &target, force)?;
                                 written.push(target);
                             }

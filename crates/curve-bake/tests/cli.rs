@@ -204,6 +204,25 @@ fn cli_bakes_every_gait_of_a_gltf_and_reports_the_rest() {
         text.contains("clip Walk") && text.contains("(loop)") && text.contains("front right foot"),
         "{text}"
     );
+    // The compact binary format, read back the same.
+    let bin = tempdir("gltf-bin");
+    let out = std::process::Command::new(exe)
+        .args([
+            "bake", "--unit", "0.01", "--binary", "--clip", "Walk", "--out",
+        ])
+        .arg(&bin)
+        .arg(&fox)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        curve_bake::read_clip(&bin.join("Walk.clip.bin")).unwrap(),
+        curve_bake::read_clip(&dir.join("Walk.clip.json")).unwrap()
+    );
     // An animation that is not there: exit 1, the message lists what is.
     let out = std::process::Command::new(exe)
         .args(["inspect", "--clip", "Trot"])
