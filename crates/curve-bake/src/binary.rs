@@ -1,6 +1,6 @@
 //! The compact binary clip format (`.clip.bin`): the same data as the JSON asset, little-endian,
-//! about a tenth of the pretty JSON (the Fox walk: 6 KB against 69 KB), for shipping. Versioned like the JSON (the clip's
-//! `schema_version`), validated on load like it.
+//! about a tenth of the pretty JSON (the Fox walk: 6 KB against 69 KB), for shipping. Versioned
+//! like the JSON (the clip's `schema_version`), validated on load like it.
 //!
 //! Layout: the magic `PFIKCLIP`, then `u32` format version (1), `u32` schema version, the name
 //! (`u32` length + UTF-8), gait and direction (each `u8` length + their JSON name), the phases

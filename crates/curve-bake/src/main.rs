@@ -163,39 +163,53 @@ fn run(args: &[String]) -> Result<(), String> {
                 std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
             }
             type Outcome = Result<(Vec<PathBuf>, FileBake), BakeError>;
+            let done = core::sync::atomic::AtomicUsize::new(0);
             let results: Vec<Outcome> = std::thread::scope(|scope| {
                 let handles: Vec<_> = files
                     .iter()
                     .map(|f| {
                         let out = &out;
-                        let (options, only) = (&options, &only);
+                        let (options, only, done) = (&options, &only, &done);
+                        let total = files.len();
                         scope.spawn(move || -> Result<(Vec<PathBuf>, FileBake), BakeError> {
-                            let mut file = bake_file(f, options, only)?;
-                            let mut written = Vec::new();
-                            for baked in &file.baked {
-                                let dir = if layout {
-                                    let d = curve_bake::layout::direction_folder(
-                                        f,
-                                        baked.clip.direction,
-                                    )?;
-                                    std::fs::create_dir_all(&d).map_err(|source| {
-                                        BakeError::Io {
-                                            path: d.clone(),
-                                            source,
-                                        }
-                                    })?;
-                                    d
-                                } else {
-                                    out.clone()
-                                };
-                                let name = baked.clip.name.replace(['/', '\\'], "_");
-                                let ext = if binary { "bin" } else { "json" };
-                                let target = dir.join(format!("{name}.clip.{ext}"));
-                                write_clip(&baked.clip, &target, force)?;
-                                written.push(target);
+                            // Progress as each file finishes (they bake in parallel).
+                            let report = |what: &str| {
+                                let k = done.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
+                                eprintln!("[{}/{total}] {}: {what}", k + 1, f.display());
+                            };
+                            let outcome = (|| {
+                                let mut file = bake_file(f, options, only)?;
+                                let mut written = Vec::new();
+                                for baked in &file.baked {
+                                    let dir = if layout {
+                                        let d = curve_bake::layout::direction_folder(
+                                            f,
+                                            baked.clip.direction,
+                                        )?;
+                                        std::fs::create_dir_all(&d).map_err(|source| {
+                                            BakeError::Io {
+                                                path: d.clone(),
+                                                source,
+                                            }
+                                        })?;
+                                        d
+                                    } else {
+                                        out.clone()
+                                    };
+                                    let name = baked.clip.name.replace(['/', '\\'], "_");
+                                    let ext = if binary { "bin" } else { "json" };
+                                    let target = dir.join(format!("{name}.clip.{ext}"));
+                                    write_clip(&baked.clip, &target, force)?;
+                                    written.push(target);
+                                }
+                                file.baked.clear();
+                                Ok((written, file))
+                            })();
+                            match &outcome {
+                                Ok((w, _)) => report(&format!("{} clips", w.len())),
+                                Err(_) => report("failed"),
                             }
-                            file.baked.clear();
-                            Ok((written, file))
+                            outcome
                         })
                     })
                     .collect();
@@ -205,22 +219,18 @@ fn run(args: &[String]) -> Result<(), String> {
                     .collect()
             });
             let mut failed = 0;
-            for (i, r) in results.iter().enumerate() {
+            for r in &results {
                 match r {
                     Ok((paths, file)) => {
                         for p in paths {
-                            eprintln!("[{}/{}] wrote {}", i + 1, results.len(), p.display());
+                            eprintln!("wrote {}", p.display());
                         }
                         for (name, e) in &file.skipped {
-                            eprintln!(
-                                "[{}/{}] skipped animation {name}: {e}",
-                                i + 1,
-                                results.len()
-                            );
+                            eprintln!("skipped animation {name}: {e}");
                         }
                     }
                     Err(e) => {
-                        eprintln!("[{}/{}] error: {e}", i + 1, results.len());
+                        eprintln!("error: {e}");
                         failed += 1;
                     }
                 }
