@@ -163,3 +163,34 @@ proptest! {
         prop_assert_eq!(&read_clip(&file).unwrap(), b);
     }
 }
+
+#[test]
+fn explicit_phases_replace_detection_and_warn_where_they_disagree() {
+    use predict_core::phase::PhasePlacement;
+    let mut options = BakeOptions::default();
+    // The generator's own parameters: rules (a) and (c), left foot lifting at the clip start.
+    options.phases.insert(
+        "Walk_F".into(),
+        PhasePlacement::biped(gait::LEFT_LIFT_FRACTION),
+    );
+    let file = asset("generated_biped.glb");
+    let baked = bake_file(&file, &options, &["Walk_F".to_string()]).unwrap();
+    let b = &baked.baked[0];
+    let source = gait::make_clip(&Rig::default(), &GaitParams::WALK, Direction::F);
+    assert_eq!(b.clip.phases, source.phases);
+    // Detection lifts later and lands earlier than the design (the first and last centimetres of
+    // the swing are inside the contact band): beyond the default 0.08 s, so both feet warn.
+    assert_eq!(b.warnings.len(), 2, "{:?}", b.warnings);
+    assert!(b.warnings[0].contains("Walk_F foot 0"), "{}", b.warnings[0]);
+    options.phase_tolerance = 0.2;
+    let quiet = bake_file(&file, &options, &["Walk_F".to_string()]).unwrap();
+    assert!(quiet.baked[0].warnings.is_empty());
+    // A take (it travels) takes no explicit phases.
+    options
+        .phases
+        .insert("*".into(), PhasePlacement::biped(0.0));
+    let take = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/assets/mocap-bandai/walk_normal_001.bvh");
+    let e = bake_file(&take, &options, &[]).unwrap_err().to_string();
+    assert!(e.contains("looping"), "{e}");
+}

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use glam::{Quat, Vec3};
 use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
 use predict_core::curve::{Key, Vec3Curve};
-use predict_core::phase::{FootSwing, PhaseCurves};
+use predict_core::phase::{FootSwing, PhaseCurves, PhasePlacement};
 
 use crate::BakeError;
 use crate::bones::{BoneMap, MappingFile};
@@ -24,6 +24,12 @@ pub struct BakeOptions {
     pub sample_rate: f32,
     /// Joint names overriding bone detection.
     pub mapping: Option<MappingFile>,
+    /// Explicit foot phases per clip name (`"*"`: every clip), SPEC §2.1's parameters with
+    /// placement rules (a) and (c): they replace the detected phases of a looping clip, and
+    /// where detection disagrees by more than `phase_tolerance` the bake warns.
+    pub phases: std::collections::BTreeMap<String, PhasePlacement>,
+    /// Seconds by which detected and given lift-offs or landings may differ without a warning.
+    pub phase_tolerance: f32,
 }
 
 impl Default for BakeOptions {
@@ -33,6 +39,8 @@ impl Default for BakeOptions {
             thresholds: ContactThresholds::default(),
             sample_rate: 60.0,
             mapping: None,
+            phases: std::collections::BTreeMap::new(),
+            phase_tolerance: 0.08,
         }
     }
 }
@@ -52,6 +60,8 @@ pub struct Baked {
     pub joints: Vec<String>,
     /// The legs as measured over the take.
     pub legs: LegMeasures,
+    /// Where detection disagrees with explicitly given phases, one line each.
+    pub warnings: Vec<String>,
 }
 
 /// Leg proportions measured from a take (means over its frames), metres.
@@ -488,6 +498,83 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         });
     }
     let length = s.length;
+    let given = options
+        .phases
+        .get(&s.name)
+        .or_else(|| options.phases.get("*"));
+    let mut warnings = Vec::new();
+    if let Some(placement) = given {
+        if !looping {
+            return Err(BakeError::Phases {
+                path: path.to_path_buf(),
+                message: format!(
+                    "clip {}: explicit phases apply to looping clips; this one travels (a take)",
+                    s.name
+                ),
+            });
+        }
+        let placed = placement
+            .place(length, &[])
+            .map_err(|e| BakeError::Phases {
+                path: path.to_path_buf(),
+                message: format!("clip {}: explicit phases: {e}", s.name),
+            })?;
+        if placed.foot_count() != report.swings.len() {
+            return Err(BakeError::Phases {
+                path: path.to_path_buf(),
+                message: format!(
+                    "clip {}: explicit phases give {} feet, the skeleton has {}",
+                    s.name,
+                    placed.foot_count(),
+                    report.swings.len()
+                ),
+            });
+        }
+        // Cyclic distance between two clip times.
+        let apart = |a: f32, b: f32| {
+            let d = (a - b).rem_euclid(length);
+            d.min(length - d)
+        };
+        for (f, found) in report.swings.iter().enumerate() {
+            for g in placed.swings(f) {
+                let land = g.lift_off + g.duration;
+                let nearest = found.iter().min_by(|a, b| {
+                    apart(a.lift_off, g.lift_off).total_cmp(&apart(b.lift_off, g.lift_off))
+                });
+                match nearest {
+                    None => warnings.push(format!(
+                        "clip {} foot {f}: given a swing at {:.3} s, detection found none",
+                        s.name, g.lift_off
+                    )),
+                    Some(d) => {
+                        let (dl, dd) = (apart(d.lift_off, g.lift_off), apart(d.landing, land));
+                        if dl > options.phase_tolerance || dd > options.phase_tolerance {
+                            warnings.push(format!(
+                                "clip {} foot {f}: given swing {:.3}–{:.3} s, detected {:.3}–{:.3} s",
+                                s.name,
+                                g.lift_off,
+                                land.rem_euclid(length),
+                                d.lift_off,
+                                d.landing.rem_euclid(length)
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        report.swings = (0..placed.foot_count())
+            .map(|f| {
+                placed
+                    .swings(f)
+                    .iter()
+                    .map(|w| crate::phase::DetectedSwing {
+                        lift_off: w.lift_off,
+                        landing: w.lift_off + w.duration,
+                    })
+                    .collect()
+            })
+            .collect();
+    }
     let phases = PhaseCurves::new(
         length,
         looping,
@@ -528,6 +615,7 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         lowest_toe,
         joints: s.names.clone(),
         legs,
+        warnings,
     })
 }
 

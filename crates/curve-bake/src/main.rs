@@ -31,6 +31,10 @@ OPTIONS (bake, inspect):
                   {"pelvis": "Hips", "feet": [{"hip": "UpperLegL", "knee": "LowerLegL",
                    "ankle": "FootL", "toe": null}, {...right...}]}
     --rate HZ     samples per second for glTF animations (default 60)
+    --phases FILE explicit foot phases (SPEC §2.1, rules a and c) per clip name ("*": all),
+                  used instead of detection; a warning where detection disagrees by more
+                  than 0.08 s: {"Walk_F": {"swing_fraction": 0.5,
+                   "lift": {"fractions": [0.0, 0.5]}}}
 
 FILE is a BVH take (.bvh) or a glTF file (.glb/.gltf): every animation of its first skin.
 Joints are detected by common naming (Foot_L, mixamorig:LeftFoot, FootL, leg_joint_L_3,
@@ -84,6 +88,13 @@ fn run(args: &[String]) -> Result<(), String> {
                 let f = PathBuf::from(it.next().ok_or("--bones needs a file")?);
                 options.mapping = Some(BoneMap::read_mapping(&f).map_err(|e| e.to_string())?);
             }
+            "--phases" => {
+                let f = PathBuf::from(it.next().ok_or("--phases needs a file")?);
+                let text =
+                    std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+                options.phases =
+                    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", f.display()))?;
+            }
             "--rate" => {
                 let v = it.next().ok_or("--rate needs a number")?;
                 options.sample_rate = v
@@ -124,6 +135,9 @@ fn run(args: &[String]) -> Result<(), String> {
                 let file = bake_file(f, &options, &only).map_err(|e| e.to_string())?;
                 for b in &file.baked {
                     print_inspection(f, b);
+                    for w in &b.warnings {
+                        eprintln!("warning: {}: {w}", f.display());
+                    }
                 }
                 for (name, e) in &file.skipped {
                     println!("{}: animation {name} skipped: {e}", f.display());
