@@ -190,30 +190,30 @@ pub fn character_glb_with(rig: &Rig, clips: &[Clip]) -> Vec<u8> {
     let mut b = Builder::default();
     // The mesh, in the bind (rest) pose.
     let (mut positions, mut joint_ids, mut indices) = (Vec::new(), Vec::new(), Vec::new());
-    let half = 0.035;
+    // Flesh around the bones: half-thicknesses of thigh, shin, foot, hips, torso and neck.
     let segments: [(usize, usize, u8, f32); 10] = [
-        (1, 2, 1, half * 1.2),
-        (2, 3, 2, half),
-        (3, 4, 3, half * 0.9),
-        (5, 6, 5, half * 1.2),
-        (6, 7, 6, half),
-        (7, 8, 7, half * 0.9),
-        (1, 5, 0, half),
-        (0, 9, 0, half * 1.6),
-        (9, 10, 9, half * 1.3),
+        (1, 2, 1, 0.075),
+        (2, 3, 2, 0.06),
+        (3, 4, 3, 0.045),
+        (5, 6, 5, 0.075),
+        (6, 7, 6, 0.06),
+        (7, 8, 7, 0.045),
+        (1, 5, 0, 0.08),
+        (0, 9, 0, 0.12),
+        (9, 10, 9, 0.1),
         (10, 10, 10, 0.0),
     ];
     for (from, to, joint, h) in segments {
         if from == to {
             // The head: a cube on top of the neck.
-            let c = rest[from] + Vec3::Y * 0.1;
+            let c = rest[from] + Vec3::Y * 0.12;
             segment_box(
                 &mut positions,
                 &mut joint_ids,
                 &mut indices,
-                c - Vec3::Y * 0.09,
-                c + Vec3::Y * 0.09,
-                0.09,
+                c - Vec3::Y * 0.11,
+                c + Vec3::Y * 0.11,
+                0.1,
                 joint,
             );
         } else {

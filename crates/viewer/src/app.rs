@@ -134,6 +134,10 @@ impl ViewerApp {
         ui.heading("View");
         ui.checkbox(&mut self.layers.debug, "prediction steps / reactive traces");
         ui.checkbox(&mut self.layers.both, "both modes (other one ghosted)");
+        ui.checkbox(
+            &mut self.layers.mesh,
+            "skinned mesh (when the character has one)",
+        );
         ui.separator();
         ui.heading("Scene");
         let current = self.live.scene.name.clone();
@@ -177,14 +181,26 @@ impl ViewerApp {
                     .hint_text("character .bvh / .glb"),
             );
             if ui.button("Load").clicked() {
-                match Body::load(&PathBuf::from(&self.character_path)) {
-                    Ok(body) => self.live.set_body(body),
+                let path = PathBuf::from(&self.character_path);
+                match Body::load(&path) {
+                    Ok(body) => {
+                        let gltf = matches!(body, Body::Biped(_));
+                        self.live.set_body(body);
+                        self.live.mesh = None;
+                        if gltf {
+                            match crate::skin::SkinnedMesh::load(&path) {
+                                Ok(m) => self.live.mesh = Some(m),
+                                Err(e) => self.report(format!("no skinned mesh: {e}")),
+                            }
+                        }
+                    }
                     Err(e) => self.report(e),
                 }
             }
         });
         if ui.button("Generated biped").clicked() {
             self.live.set_body(Body::generated());
+            self.live.mesh = crate::skin::SkinnedMesh::generated().ok();
         }
         ui.label(format!("character: {}", self.live.body.name()));
         if let Some(e) = &self.live.error {

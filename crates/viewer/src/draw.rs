@@ -47,6 +47,8 @@ pub struct Layers {
     pub both: bool,
     /// Draw the prediction steps (predictive side) or the traces (reactive side).
     pub debug: bool,
+    /// Draw the character's skinned mesh (translucent, over the bones) when it has one.
+    pub mesh: bool,
 }
 
 impl Default for Layers {
@@ -54,6 +56,7 @@ impl Default for Layers {
         Self {
             both: false,
             debug: true,
+            mesh: true,
         }
     }
 }
@@ -225,6 +228,13 @@ pub fn scene(g: &mut Geometry, live: &Live, layers: Layers) {
     let leg = rig.thigh + rig.shin;
     character(g, live.frame(main), leg, body_color(main));
     g.ghost_from = g.triangles.len();
+    if layers.mesh
+        && let Some(mesh) = &live.mesh
+    {
+        let mut c = body_color(main);
+        c[3] = 0.45;
+        mesh.draw(g, live.frame(main), c);
+    }
     if layers.both {
         let mut c = body_color(other);
         c[3] = 0.35;

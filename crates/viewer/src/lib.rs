@@ -9,6 +9,7 @@
 //! - [`draw`]: terrain, bones and debug drawing as triangles and lines.
 //! - [`render`]: wgpu pipelines and the offscreen colour + depth target.
 //! - [`camera`]: the orbit camera that follows the character.
+//! - [`skin`]: a glTF character's skinned mesh, posed from the solved legs.
 //! - [`panels`]: configuration, metrics and timeline panels.
 //! - [`app`]: the eframe window.
 //! - [`headless`]: rendering to PNG without a window, with frame times.
@@ -32,3 +33,4 @@ pub mod headless;
 pub mod live;
 pub mod panels;
 pub mod render;
+pub mod skin;

@@ -189,6 +189,8 @@ pub struct Live {
     phases: Vec<(f32, [f32; 2])>,
     /// The last configuration error, if a step was refused (shown in the UI).
     pub error: Option<String>,
+    /// The character's skinned mesh, when it has one.
+    pub mesh: Option<crate::skin::SkinnedMesh>,
 }
 
 /// Index of the predictive side in [`Live::frame`] and friends.
@@ -217,6 +219,7 @@ impl Live {
             planned_pelvis: None,
             phases: Vec::new(),
             error: None,
+            mesh: None,
         };
         live.step();
         live

@@ -23,6 +23,7 @@ OPTIONS:
     --character FILE    a BVH take or a glTF biped (.glb/.gltf) instead of the generated biped
     --mode MODE         predictive, reactive, or both (the other one ghosted) [predictive]
     --no-debug          hide the prediction steps and reactive traces
+    --no-mesh           draw the character as bones only (no skinned mesh)
     --fps N             simulation rate [60]
     --headless          render without a window (lavapipe works); prints frame time statistics
     --frames N          headless: frames to simulate and render [240]
@@ -40,6 +41,7 @@ struct Args {
     character: Option<PathBuf>,
     mode: String,
     debug: bool,
+    mesh: bool,
     fps: u32,
     headless: bool,
     frames: u32,
@@ -57,6 +59,7 @@ fn parse() -> Result<Option<Args>, String> {
         character: None,
         mode: "predictive".into(),
         debug: true,
+        mesh: true,
         fps: 60,
         headless: false,
         frames: 240,
@@ -80,6 +83,7 @@ fn parse() -> Result<Option<Args>, String> {
             "--character" => a.character = Some(value("--character")?.into()),
             "--mode" => a.mode = value("--mode")?,
             "--no-debug" => a.debug = false,
+            "--no-mesh" => a.mesh = false,
             "--fps" => a.fps = number("--fps", value("--fps")?)?,
             "--headless" => a.headless = true,
             "--frames" => a.frames = number("--frames", value("--frames")?)?,
@@ -172,8 +176,23 @@ fn main() -> ExitCode {
     let layers = Layers {
         both: args.mode == "both",
         debug: args.debug,
+        mesh: args.mesh,
+    };
+    // The skinned mesh: the generated biped's (embedded), or the glTF character's own.
+    let mesh = match &args.character {
+        None => Some(viewer::skin::SkinnedMesh::generated()),
+        Some(p) if matches!(&body, Body::Biped(_)) => Some(viewer::skin::SkinnedMesh::load(p)),
+        Some(_) => None,
     };
     let mut live = Live::new(scene, body, config, args.fps);
+    match mesh {
+        Some(Ok(m)) => live.mesh = Some(m),
+        Some(Err(e)) => {
+            eprintln!("warning: no skinned mesh: {e}");
+            messages.push(format!("no skinned mesh: {e}"));
+        }
+        None => {}
+    }
     if args.headless {
         return headless(&args, &mut live, layers);
     }

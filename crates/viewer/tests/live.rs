@@ -141,3 +141,44 @@ fn a_gltf_biped_walks_in_the_viewer() {
     let e = Body::load(&fox).unwrap_err();
     assert!(e.contains("Fox.glb"), "{e}");
 }
+
+#[test]
+fn the_skinned_mesh_follows_the_solved_legs() {
+    use viewer::render::Geometry;
+    let mut l = live("stairs_up_15cm");
+    l.mesh = Some(viewer::skin::SkinnedMesh::generated().unwrap());
+    for _ in 0..150 {
+        l.step();
+    }
+    let mut g = Geometry::default();
+    l.mesh
+        .as_ref()
+        .unwrap()
+        .draw(&mut g, l.frame(PREDICTIVE), [1.0; 4]);
+    assert!(g.triangles.len() > 100);
+    let frame = l.frame(PREDICTIVE);
+    for foot in &frame.feet {
+        // Some vertex of the foot's and shin's flesh lies around each solved joint.
+        for (joint, reach) in [(foot.ankle, 0.1), (foot.knee, 0.1), (foot.hip, 0.12)] {
+            let near = g
+                .triangles
+                .iter()
+                .map(|v| predict_core::glam::Vec3::from(v.position).distance(joint))
+                .fold(f32::MAX, f32::min);
+            assert!(near < reach, "nearest vertex {near} m from {joint}");
+        }
+    }
+    // A glTF character's own mesh loads and poses too.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets/characters/CesiumMan.glb");
+    let cesium = viewer::skin::SkinnedMesh::load(&path).unwrap();
+    let mut g = Geometry::default();
+    cesium.draw(&mut g, frame, [1.0; 4]);
+    assert!(
+        g.triangles
+            .iter()
+            .all(|v| v.position.iter().all(|c| c.is_finite()))
+    );
+    let e = viewer::skin::SkinnedMesh::load("/nonexistent/hero.glb".as_ref()).unwrap_err();
+    assert!(e.contains("/nonexistent/hero.glb"), "{e}");
+}

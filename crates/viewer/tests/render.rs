@@ -92,6 +92,7 @@ fn the_image_shows_the_scene() {
     let bare = make(Layers {
         both: false,
         debug: false,
+        mesh: false,
     });
     let (_, off) = difference(&full.rgba, &bare.rgba, 24);
     assert!(
