@@ -308,22 +308,7 @@ pub fn character_glb_with(rig: &Rig, clips: &[Clip]) -> Vec<u8> {
     }
     let mut doc = doc;
     doc["buffers"][0]["byteLength"] = json!(bin.len());
-    let mut json = serde_json::to_vec(&doc).expect("plain JSON");
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
+    crate::export::glb(serde_json::to_vec(&doc).expect("plain JSON"), bin)
 }
 
 /// Writes the generated biped to `path` atomically.
@@ -331,14 +316,5 @@ pub fn character_glb_with(rig: &Rig, clips: &[Clip]) -> Vec<u8> {
 /// # Errors
 /// The I/O error, naming the file.
 pub fn write_character(path: &Path) -> Result<(), String> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
-    let tmp = path.with_extension("glb.tmp");
-    std::fs::write(&tmp, character_glb(&Rig::default()))
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            format!("{}: {e}", path.display())
-        })
+    crate::export::write_atomic(path, &character_glb(&Rig::default()))
 }

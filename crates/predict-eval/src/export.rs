@@ -60,8 +60,16 @@ pub fn scene_glb(scene: &Scene) -> Vec<u8> {
         itype = if wide { 5125 } else { 5123 },
         icount = scene.triangles.len() * 3,
     );
-    let mut json = json.into_bytes();
+    glb(json.into_bytes(), bin)
+}
+
+/// A GLB container around a JSON chunk and a binary chunk (each padded to 4 bytes: JSON with
+/// spaces, binary with zeros). The binary chunk's length must already be the buffer's
+/// `byteLength` once padded.
+#[must_use]
+pub fn glb(mut json: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
     pad(&mut json, b' ');
+    pad(&mut bin, 0);
     let total = 12 + 8 + json.len() + 8 + bin.len();
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
@@ -76,6 +84,26 @@ pub fn scene_glb(scene: &Scene) -> Vec<u8> {
     out
 }
 
+/// Writes `bytes` to `path` atomically (a temporary file beside it, then a rename), creating its
+/// folder.
+///
+/// # Errors
+/// The I/O error, naming the file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            format!("{}: {e}", path.display())
+        })
+}
+
 /// Writes every scene to `dir/<name>.glb` atomically; returns the paths written.
 ///
 /// # Errors
@@ -85,13 +113,7 @@ pub fn write_scenes(scenes: &[Scene], dir: &Path) -> Result<Vec<std::path::PathB
     let mut written = Vec::new();
     for s in scenes {
         let path = dir.join(format!("{}.glb", s.name));
-        let tmp = path.with_extension("glb.tmp");
-        std::fs::write(&tmp, scene_glb(s))
-            .and_then(|()| std::fs::rename(&tmp, &path))
-            .map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                format!("{}: {e}", path.display())
-            })?;
+        write_atomic(&path, &scene_glb(s))?;
         written.push(path);
     }
     Ok(written)
