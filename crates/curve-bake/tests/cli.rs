@@ -236,3 +236,70 @@ fn cli_bakes_every_gait_of_a_gltf_and_reports_the_rest() {
         "{err}"
     );
 }
+
+#[test]
+fn a_failed_gltf_bake_leaves_earlier_outputs_byte_identical() {
+    let exe = env!("CARGO_BIN_EXE_curve-bake");
+    let dir = tempdir("gltf-intact");
+    let cesium = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets/characters/CesiumMan.glb");
+    let ok = std::process::Command::new(exe)
+        .args(["bake", "--out"])
+        .arg(&dir)
+        .arg(&cesium)
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let snapshot = |d: &Path| {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| {
+                let p = e.unwrap().path();
+                (p.display().to_string(), std::fs::read(&p).unwrap())
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let before = snapshot(&dir);
+    assert_eq!(before.len(), 1);
+    let junk = dir.parent().unwrap().join("junk-character.glb");
+    std::fs::write(&junk, b"glTF\x02\x00\x00\x00garbage").unwrap();
+    let bad_map = dir.parent().unwrap().join("bad-bones.json");
+    std::fs::write(&bad_map, r#"{"pelvis": "Nope", "feet": []}"#).unwrap();
+    for args in [
+        vec![
+            "bake".to_string(),
+            "--force".into(),
+            junk.display().to_string(),
+        ],
+        vec![
+            "bake".into(),
+            "--force".into(),
+            "--clip".into(),
+            "Dance".into(),
+            cesium.display().to_string(),
+        ],
+        vec![
+            "bake".into(),
+            "--force".into(),
+            "--bones".into(),
+            bad_map.display().to_string(),
+            cesium.display().to_string(),
+        ],
+    ] {
+        let out = std::process::Command::new(exe)
+            .args(&args)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{args:?} should fail");
+        assert!(!String::from_utf8_lossy(&out.stderr).is_empty());
+        assert_eq!(snapshot(&dir), before, "{args:?} touched the output folder");
+    }
+}
