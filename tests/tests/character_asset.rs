@@ -194,3 +194,29 @@ fn explicit_phases_replace_detection_and_warn_where_they_disagree() {
     let e = bake_file(&take, &options, &[]).unwrap_err().to_string();
     assert!(e.contains("looping"), "{e}");
 }
+
+#[test]
+fn the_evaluator_drives_a_folder_of_baked_clips() {
+    use predict_eval::sim::{Character, Mode, Schedule, simulate};
+    let c = Character::from_baked_folder(&asset("baked")).unwrap();
+    assert_eq!(
+        (c.walk.name.as_str(), c.run.name.as_str()),
+        ("Walk_F", "Run_F")
+    );
+    let terrain = predict_eval::scenes::flat().terrain().unwrap();
+    let run = simulate(
+        &terrain,
+        &c,
+        Schedule::Walk,
+        Mode::Predictive,
+        60,
+        2.0,
+        &c.config(),
+    )
+    .unwrap();
+    assert!(run.frames.last().unwrap().root.z > 2.0);
+    let empty = std::env::temp_dir().join(format!("empty-baked-{}", std::process::id()));
+    std::fs::create_dir_all(&empty).unwrap();
+    let e = Character::from_baked_folder(&empty).unwrap_err();
+    assert!(e.contains("no walking clip"), "{e}");
+}

@@ -76,6 +76,72 @@ impl Character {
         c
     }
 
+    /// A biped from a folder of baked clips (`*.clip.json` / `*.clip.bin`, as `curve-bake bake`
+    /// writes them): the forward walk and run (any walk or run when there is no forward one; a
+    /// folder without a run walks for both). Baked clips carry no leg lengths, so the generated
+    /// biped's legs are used, with the ankle and toe heights and the hips' width read from the
+    /// walk's curves.
+    ///
+    /// # Errors
+    /// A message naming the folder or the clip file that cannot be read.
+    pub fn from_baked_folder(dir: &std::path::Path) -> Result<Self, String> {
+        let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let mut clips = Vec::new();
+        let mut paths: Vec<_> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                let n = p
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                n.ends_with(".clip.json") || n.ends_with(".clip.bin")
+            })
+            .collect();
+        paths.sort();
+        for p in &paths {
+            clips.push(curve_bake::read_clip(p).map_err(|e| e.to_string())?);
+        }
+        let pick = |g: predict_core::clip::Gait| {
+            clips
+                .iter()
+                .find(|c| c.gait == g && c.direction == predict_core::clip::Direction::F)
+                .or_else(|| clips.iter().find(|c| c.gait == g))
+        };
+        let walk = pick(predict_core::clip::Gait::Walk)
+            .ok_or_else(|| format!("{}: no walking clip (*.clip.json)", dir.display()))?
+            .clone();
+        let run = pick(predict_core::clip::Gait::Run)
+            .cloned()
+            .unwrap_or_else(|| walk.clone());
+        if walk.feet.len() != 2 || run.feet.len() != 2 {
+            return Err(format!("{}: the evaluator drives bipeds", dir.display()));
+        }
+        let lowest = |f: &dyn Fn(f32) -> f32| {
+            (0..=64)
+                .map(|k| f(walk.length() * k as f32 / 64.0))
+                .fold(f32::INFINITY, f32::min)
+        };
+        let rig = Rig {
+            ankle_height: lowest(&|t| walk.ankle_root_space(0, t).y).max(0.0),
+            toe_height: lowest(&|t| walk.toe_root_space(0, t).y).max(0.0),
+            hip_half_width: (walk.ankle_root_space(0, 0.0).x - walk.ankle_root_space(1, 0.0).x)
+                .abs()
+                .max(0.02)
+                * 0.5,
+            ..Rig::default()
+        };
+        let name = dir
+            .file_name()
+            .map_or_else(|| "baked".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(Self {
+            name,
+            rig,
+            idle: gait::make_idle(&rig),
+            walk,
+            run,
+        })
+    }
+
     /// A biped from a glTF file: its walk and run animations baked on the fly by `curve-bake`
     /// (the first animation with each gait; a file without a run walks for both), its legs as
     /// measured over the walk, and a standing clip made for those legs.
