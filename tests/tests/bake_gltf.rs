@@ -155,10 +155,10 @@ fn cesium_man_walks_under_its_z_up_root() {
     // Y is up after the file's Z-up root: ankles stay near the floor, far below the hips.
     let y = c.ankle_root_space(0, 0.0).y;
     assert!((-0.05..0.4).contains(&y), "{y}");
-    // Not the 30–50 % share: CesiumMan's foot slides back while it rises, long before it moves
-    // forward, so its swing by foot motion is 50–58 % of the cycle (see BENCHMARKS.md).
+    // Its foot slides back while it rises, long before it moves forward: the stance lasts while
+    // the foot keeps sliding back (up to 0.4 leg high), which puts the swing at 30–50 %.
     let baked = bake_file(&character("CesiumMan.glb"), &BakeOptions::default(), &[]).unwrap();
-    assert_biped_phases(&baked.baked[0], false);
+    assert_biped_phases(&baked.baked[0], true);
 }
 
 #[test]

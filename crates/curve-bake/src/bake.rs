@@ -447,10 +447,11 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
     let mut lowest_toe = Vec::new();
     for (side, (ankle_w, toe_w)) in tracks.iter().enumerate() {
         let c = if looping {
-            // Touch down within 2 cm (for a human leg) of the lowest height; stay planted up to
-            // a quarter of the leg: the heel may rise well before a stylised loop's toe-off.
+            // Touch down within 2 cm (for a human leg) of the lowest height; stay planted while
+            // sliding back up to 0.4 leg high: a stylised loop's heel (CesiumMan's whole foot)
+            // may rise well before it swings forward.
             let leg = legs.thigh + legs.shin;
-            loop_contacts(ankle_w, toe_w, dt, ground, 0.02 * scale, 0.25 * leg)
+            loop_contacts(ankle_w, toe_w, dt, ground, 0.02 * scale, 0.4 * leg)
         } else {
             contacts(ankle_w, toe_w, dt, ground, &thresholds)
         };
