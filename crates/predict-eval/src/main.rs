@@ -311,6 +311,11 @@ fn main() -> ExitCode {
             }
         }
     }
+    finish(&args, runs)
+}
+
+/// Writes the JSON document when asked for; the exit code of the whole run.
+fn finish(args: &Args, runs: Vec<serde_json::Value>) -> ExitCode {
     if let Some(path) = &args.json
         && let Err(e) = write_json(path, runs)
     {
@@ -497,11 +502,5 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             }
         }
     }
-    if let Some(path) = &args.json
-        && let Err(e) = write_json(path, runs)
-    {
-        eprintln!("error: {e}");
-        return ExitCode::FAILURE;
-    }
-    ExitCode::SUCCESS
+    finish(args, runs)
 }

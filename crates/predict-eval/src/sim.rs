@@ -503,6 +503,28 @@ impl Walker {
         self.ik.output()
     }
 
+    /// Runs the solver on one frame's input and records the frame the metrics see.
+    fn solve(
+        &mut self,
+        terrain: &TriangleTerrain,
+        input: &FrameInput<'_>,
+        config: &PredictConfig,
+        time: f32,
+        hip_height: f32,
+    ) -> Result<Frame, SolveError> {
+        let legs: [LegPose; 2] = [input.legs[0], input.legs[1]];
+        let output = self.ik.update(input, terrain, config)?;
+        Ok(record(
+            time,
+            input.root_position,
+            hip_height,
+            &legs,
+            output,
+            self.mode,
+            &mut self.predicted,
+        ))
+    }
+
     /// Advances by `dt` seconds (the first step does not advance) and solves the frame.
     ///
     /// # Errors
@@ -575,16 +597,7 @@ impl Walker {
                     run_weight: w,
                     moving: m > 0.05,
                 };
-                let output = self.ik.update(&input, terrain, &config)?;
-                record(
-                    t,
-                    root,
-                    rig.hip_height,
-                    &legs,
-                    output,
-                    self.mode,
-                    &mut self.predicted,
-                )
+                self.solve(terrain, &input, &config, t, rig.hip_height)?
             }
             Driver::Take(take) => {
                 let clip = &take.clip;
@@ -618,16 +631,7 @@ impl Walker {
                     },
                     moving: true,
                 };
-                let output = self.ik.update(&input, terrain, &config)?;
-                record(
-                    t,
-                    root,
-                    rig.hip_height,
-                    &legs,
-                    output,
-                    self.mode,
-                    &mut self.predicted,
-                )
+                self.solve(terrain, &input, &config, t, rig.hip_height)?
             }
         };
         self.frame += 1;
