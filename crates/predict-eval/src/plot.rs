@@ -1,7 +1,7 @@
 //! PNG plots of a run pair: a small PNG writer over `miniz_oxide`'s deflate.
 //!
-//! Two panels over time: the pelvis height (top) and the feet (bottom: each sole's height and the
-//! ground under it). Reactive is drawn in warm colours, predictive in cool ones, the ground in
+//! Two panels over time, with titles and labelled height and time axes: the pelvis height (top)
+//! and the feet (bottom: each sole's height and the ground under it). Reactive is drawn in warm colours, predictive in cool ones, the ground in
 //! grey: left sole reactive orange / predictive blue, right sole reactive magenta / predictive
 //! green, pelvis reactive red / predictive navy.
 
@@ -15,6 +15,62 @@ use crate::sim::{Run, ground_height};
 const W: usize = 960;
 const H: usize = 540;
 const MARGIN: usize = 24;
+/// Room left of the panels for the height labels.
+const LEFT: usize = 64;
+/// Room below the lower panel for the time labels.
+const BOTTOM: usize = 40;
+
+/// A 5×7 pixel font for the labels: digits, `.`, `-`, `,`, space and the lowercase letters the
+/// axis titles use. Each glyph is seven rows, the high five bits of each byte, left to right.
+const FONT: &[(char, [u8; 7])] = &[
+    ('0', [0x70, 0x88, 0x98, 0xA8, 0xC8, 0x88, 0x70]),
+    ('1', [0x20, 0x60, 0x20, 0x20, 0x20, 0x20, 0x70]),
+    ('2', [0x70, 0x88, 0x08, 0x10, 0x20, 0x40, 0xF8]),
+    ('3', [0xF8, 0x10, 0x20, 0x10, 0x08, 0x88, 0x70]),
+    ('4', [0x10, 0x30, 0x50, 0x90, 0xF8, 0x10, 0x10]),
+    ('5', [0xF8, 0x80, 0xF0, 0x08, 0x08, 0x88, 0x70]),
+    ('6', [0x30, 0x40, 0x80, 0xF0, 0x88, 0x88, 0x70]),
+    ('7', [0xF8, 0x08, 0x10, 0x20, 0x40, 0x40, 0x40]),
+    ('8', [0x70, 0x88, 0x88, 0x70, 0x88, 0x88, 0x70]),
+    ('9', [0x70, 0x88, 0x88, 0x78, 0x08, 0x10, 0x60]),
+    ('.', [0x00, 0x00, 0x00, 0x00, 0x00, 0x60, 0x60]),
+    ('-', [0x00, 0x00, 0x00, 0xF8, 0x00, 0x00, 0x00]),
+    (',', [0x00, 0x00, 0x00, 0x00, 0x60, 0x20, 0x40]),
+    (' ', [0x00; 7]),
+    ('a', [0x00, 0x00, 0x70, 0x08, 0x78, 0x88, 0x78]),
+    ('c', [0x00, 0x00, 0x70, 0x80, 0x80, 0x88, 0x70]),
+    ('d', [0x08, 0x08, 0x68, 0x98, 0x88, 0x88, 0x78]),
+    ('e', [0x00, 0x00, 0x70, 0x88, 0xF8, 0x80, 0x70]),
+    ('g', [0x00, 0x78, 0x88, 0x88, 0x78, 0x08, 0x70]),
+    ('h', [0x80, 0x80, 0xB0, 0xC8, 0x88, 0x88, 0x88]),
+    ('i', [0x20, 0x00, 0x60, 0x20, 0x20, 0x20, 0x70]),
+    ('l', [0x60, 0x20, 0x20, 0x20, 0x20, 0x20, 0x70]),
+    ('m', [0x00, 0x00, 0xD0, 0xA8, 0xA8, 0x88, 0x88]),
+    ('n', [0x00, 0x00, 0xB0, 0xC8, 0x88, 0x88, 0x88]),
+    ('o', [0x00, 0x00, 0x70, 0x88, 0x88, 0x88, 0x70]),
+    ('p', [0x00, 0x00, 0xF0, 0x88, 0xF0, 0x80, 0x80]),
+    ('r', [0x00, 0x00, 0xB0, 0xC8, 0x80, 0x80, 0x80]),
+    ('s', [0x00, 0x00, 0x70, 0x80, 0x70, 0x08, 0xF0]),
+    ('t', [0x40, 0x40, 0xE0, 0x40, 0x40, 0x48, 0x30]),
+    ('u', [0x00, 0x00, 0x88, 0x88, 0x88, 0x98, 0x68]),
+    ('v', [0x00, 0x00, 0x88, 0x88, 0x88, 0x50, 0x20]),
+];
+
+/// A tick step of 1, 2 or 5 × 10ⁿ that gives about `count` ticks over `range`.
+fn nice_step(range: f64, count: f64) -> f64 {
+    let raw = (range / count).max(1e-9);
+    let p = 10f64.powf(raw.log10().floor());
+    let f = raw / p;
+    p * if f < 1.5 {
+        1.0
+    } else if f < 3.5 {
+        2.0
+    } else if f < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
 
 struct Canvas {
     px: Vec<[u8; 3]>,
@@ -48,14 +104,35 @@ impl Canvas {
 
     fn frame(&mut self, top: usize, bottom: usize) {
         let grey = [160, 160, 160];
-        for x in MARGIN..W - MARGIN {
+        for x in LEFT..W - MARGIN {
             self.dot(x as i64, top as i64, grey);
             self.dot(x as i64, bottom as i64, grey);
         }
         for y in top..=bottom {
-            self.dot(MARGIN as i64, y as i64, grey);
+            self.dot(LEFT as i64, y as i64, grey);
             self.dot((W - MARGIN) as i64, y as i64, grey);
         }
+    }
+
+    /// Writes `text` with its top-left corner at `(x, y)`, each font pixel 2×2 (characters
+    /// without a glyph are skipped); returns the width drawn.
+    fn text(&mut self, x: i64, y: i64, text: &str, c: [u8; 3]) -> i64 {
+        let mut cx = x;
+        for ch in text.chars() {
+            if let Some((_, rows)) = FONT.iter().find(|(g, _)| *g == ch) {
+                for (ry, row) in rows.iter().enumerate() {
+                    for rx in 0..5 {
+                        if row & (0x80 >> rx) != 0 {
+                            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                                self.dot(cx + 2 * rx + dx, y + 2 * ry as i64 + dy, c);
+                            }
+                        }
+                    }
+                }
+            }
+            cx += 12;
+        }
+        cx - x
     }
 
     fn png(&self) -> Vec<u8> {
@@ -110,9 +187,34 @@ fn chunk(out: &mut Vec<u8>, kind: &[u8; 4], data: &[u8]) {
 /// A curve to draw: `(time, value)` points and a colour.
 type Series = (Vec<(f64, f64)>, [u8; 3]);
 
-/// Draws `series` (time, value) into the panel `[top, bottom]`, all panels sharing `t_max`.
-fn panel(c: &mut Canvas, top: usize, bottom: usize, t_max: f64, series: &[Series]) {
+/// Draws `series` (time, value) into the panel `[top, bottom]`, all panels sharing `t_max`, with
+/// its title, height ticks on the left and, when `time_axis`, time ticks below it.
+fn panel(
+    c: &mut Canvas,
+    (top, bottom): (usize, usize),
+    t_max: f64,
+    series: &[Series],
+    title: &str,
+    time_axis: bool,
+) {
+    let ink = [70, 70, 70];
     c.frame(top, bottom);
+    c.text(LEFT as i64 + 8, top as i64 + 6, title, ink);
+    let x = |t: f64| LEFT as f64 + t / t_max * (W - LEFT - MARGIN) as f64;
+    if time_axis {
+        let step = nice_step(t_max, 8.0);
+        let mut t = 0.0;
+        while t <= t_max + 1e-9 {
+            let px = x(t).round() as i64;
+            for d in 0..5 {
+                c.dot(px, bottom as i64 + d, ink);
+            }
+            let label = format!("{t}");
+            c.text(px - 6 * label.len() as i64, bottom as i64 + 8, &label, ink);
+            t += step;
+        }
+        c.text((W - MARGIN) as i64 - 84, bottom as i64 + 24, "time, s", ink);
+    }
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (s, _) in series {
         for &(_, v) in s {
@@ -125,8 +227,30 @@ fn panel(c: &mut Canvas, top: usize, bottom: usize, t_max: f64, series: &[Series
     }
     let pad = ((hi - lo) * 0.08).max(0.01);
     let (lo, hi) = (lo - pad, hi + pad);
-    let x = |t: f64| MARGIN as f64 + t / t_max * (W - 2 * MARGIN) as f64;
     let y = |v: f64| bottom as f64 - (v - lo) / (hi - lo) * (bottom - top) as f64;
+    let step = nice_step(hi - lo, 4.0);
+    let decimals = if step >= 1.0 {
+        0
+    } else if step >= 0.1 {
+        1
+    } else {
+        2
+    };
+    let mut v = (lo / step).ceil() * step;
+    while v <= hi {
+        let py = y(v).round() as i64;
+        for d in 0..5 {
+            c.dot(LEFT as i64 - d, py, ink);
+        }
+        let label = format!("{:.*}", decimals, if v.abs() < 1e-9 { 0.0 } else { v });
+        c.text(
+            LEFT as i64 - 8 - 12 * label.len() as i64,
+            py - 7,
+            &label,
+            ink,
+        );
+        v += step;
+    }
     for (s, colour) in series {
         for w in s.windows(2) {
             c.line((x(w[0].0), y(w[0].1)), (x(w[1].0), y(w[1].1)), *colour);
@@ -157,7 +281,14 @@ pub fn write_plot<T: Terrain + ?Sized>(
         (series(reactive, &|f| f.pelvis), [220, 40, 40]),
         (series(predictive, &|f| f.pelvis), [20, 30, 120]),
     ];
-    panel(&mut c, MARGIN, H / 3, t_max, &pelvis);
+    panel(
+        &mut c,
+        (MARGIN, H / 3),
+        t_max,
+        &pelvis,
+        "pelvis height, m",
+        false,
+    );
     let fh = config.foot_height_modify;
     let sole = |run: &Run, side: usize| series(run, &|f| f.feet[side].ankle.y - fh);
     let ground = |side: usize| {
@@ -177,7 +308,14 @@ pub fn write_plot<T: Terrain + ?Sized>(
         (sole(predictive, 0), [30, 90, 230]),
         (sole(predictive, 1), [20, 160, 90]),
     ];
-    panel(&mut c, H / 3 + MARGIN, H - MARGIN, t_max, &feet);
+    panel(
+        &mut c,
+        (H / 3 + MARGIN, H - BOTTOM),
+        t_max,
+        &feet,
+        "sole and ground height, m",
+        true,
+    );
     let tmp = path.with_extension("png.tmp");
     std::fs::write(&tmp, c.png())
         .and_then(|()| std::fs::rename(&tmp, path))
@@ -190,6 +328,26 @@ pub fn write_plot<T: Terrain + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_label_character_has_a_glyph_and_ticks_are_round() {
+        for text in [
+            "pelvis height, m",
+            "sole and ground height, m",
+            "time, s",
+            "-0.25 1.5",
+        ] {
+            for ch in text.chars() {
+                assert!(FONT.iter().any(|(g, _)| *g == ch), "no glyph for {ch:?}");
+            }
+        }
+        let mut c = Canvas::new();
+        assert_eq!(c.text(0, 0, "12", [0, 0, 0]), 24);
+        assert!(c.px.contains(&[0, 0, 0]));
+        assert_eq!(nice_step(1.7, 4.0), 0.5);
+        assert_eq!(nice_step(8.0, 8.0), 1.0);
+        assert_eq!(nice_step(0.3, 4.0), 0.1);
+    }
 
     #[test]
     fn crc_matches_the_png_iend_chunk() {
