@@ -262,12 +262,8 @@ fn main() -> ExitCode {
     }
     for (i, (scene, schedule)) in chosen.iter().enumerate() {
         eprintln!("[{}/{}] {}", i + 1, chosen.len(), scene.name);
-        let terrain = match scene.terrain() {
-            Ok(t) => t,
-            Err(e) => {
-                eprintln!("error: scenario {}: {e}", scene.name);
-                return ExitCode::FAILURE;
-            }
+        let Some(terrain) = scene_terrain(scene) else {
+            return ExitCode::FAILURE;
         };
         for &fps in &args.fps {
             let mut pair = Vec::new();
@@ -312,6 +308,14 @@ fn main() -> ExitCode {
         }
     }
     finish(&args, runs)
+}
+
+/// A scene's terrain, or `None` after reporting why it is refused.
+fn scene_terrain(scene: &Scene) -> Option<predict_core::terrain::TriangleTerrain> {
+    scene
+        .terrain()
+        .map_err(|e| eprintln!("error: scenario {}: {e}", scene.name))
+        .ok()
 }
 
 /// Writes the JSON document when asked for; the exit code of the whole run.
@@ -458,12 +462,8 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             }
         };
         for scene in &scenes {
-            let terrain = match scene.terrain() {
-                Ok(t) => t,
-                Err(e) => {
-                    eprintln!("error: scenario {}: {e}", scene.name);
-                    return ExitCode::FAILURE;
-                }
+            let Some(terrain) = scene_terrain(scene) else {
+                return ExitCode::FAILURE;
             };
             for &fps in &args.fps {
                 let mut pair = Vec::new();

@@ -92,52 +92,42 @@ fn bad_inputs_name_what_is_wrong() {
     assert!(e.contains("/nonexistent/walk.bvh"), "{e}");
 }
 
-#[test]
-fn a_bvh_take_walks_in_the_viewer() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/assets/mocap-bandai/walk_normal_001.bvh");
-    let body = Body::load(&path).unwrap();
+/// A shared asset, by its path under `../shared/assets/`.
+fn shared(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/assets")
+        .join(rel)
+}
+
+/// Steps `body` over `scenario` for `frames` frames: no refused frame, and it got somewhere.
+fn assert_walks(body: Body, scenario: &str, frames: usize) {
     let mut l = Live::new(
-        LoadedScene::scenario("flat").unwrap(),
+        LoadedScene::scenario(scenario).unwrap(),
         body,
         PredictConfig::default(),
         60,
     );
-    for _ in 0..120 {
+    for _ in 0..frames {
         l.step();
     }
-    assert!(l.error.is_none());
-    assert!(
-        l.frame(PREDICTIVE).root.z > 1.0,
-        "{}",
-        l.frame(PREDICTIVE).root
-    );
+    assert!(l.error.is_none(), "{:?}", l.error);
+    let root = l.frame(PREDICTIVE).root;
+    assert!(root.z > 1.0, "{root}");
+}
+
+#[test]
+fn a_bvh_take_walks_in_the_viewer() {
+    let body = Body::load(&shared("mocap-bandai/walk_normal_001.bvh")).unwrap();
+    assert_walks(body, "flat", 120);
 }
 
 #[test]
 fn a_gltf_biped_walks_in_the_viewer() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/assets/characters/CesiumMan.glb");
-    let body = Body::load(&path).unwrap();
+    let body = Body::load(&shared("characters/CesiumMan.glb")).unwrap();
     assert_eq!(body.name(), "CesiumMan");
-    let mut l = Live::new(
-        LoadedScene::scenario("stairs_up_15cm").unwrap(),
-        body,
-        PredictConfig::default(),
-        60,
-    );
-    for _ in 0..240 {
-        l.step();
-    }
-    assert!(l.error.is_none());
-    assert!(
-        l.frame(PREDICTIVE).root.z > 1.0,
-        "{}",
-        l.frame(PREDICTIVE).root
-    );
+    assert_walks(body, "stairs_up_15cm", 240);
     // The Fox bakes but has four feet: a clear error, not a panic.
-    let fox = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/assets/characters/Fox.glb");
+    let fox = shared("characters/Fox.glb");
     let e = Body::load(&fox).unwrap_err();
     assert!(e.contains("Fox.glb"), "{e}");
 }
@@ -169,9 +159,7 @@ fn the_skinned_mesh_follows_the_solved_legs() {
         }
     }
     // A glTF character's own mesh loads and poses too.
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/assets/characters/CesiumMan.glb");
-    let cesium = viewer::skin::SkinnedMesh::load(&path).unwrap();
+    let cesium = viewer::skin::SkinnedMesh::load(&shared("characters/CesiumMan.glb")).unwrap();
     let mut g = Geometry::default();
     cesium.draw(&mut g, frame, [1.0; 4]);
     assert!(
