@@ -5,12 +5,17 @@
 //! raw landing (the flat-ground walk climbs three risers per stride), more than
 //! `vertical_trace_height`, so prediction rejects it and reactive IK takes that step.
 
+use predict_core::clip::Direction;
 use predict_core::config::PredictConfig;
 use predict_eval::metrics::{Metrics, measure};
 use predict_eval::scenes::{self, Scene};
 use predict_eval::sim::{Character, Mode, Schedule, simulate};
 
 fn both(scene: &Scene) -> (Metrics, Metrics) {
+    both_with(scene, Schedule::Walk)
+}
+
+fn both_with(scene: &Scene, schedule: Schedule) -> (Metrics, Metrics) {
     let terrain = scene.terrain().unwrap();
     let c = Character::generated();
     let config = PredictConfig::default();
@@ -18,10 +23,10 @@ fn both(scene: &Scene) -> (Metrics, Metrics) {
         let r = simulate(
             &terrain,
             &c,
-            Schedule::Walk,
+            schedule,
             mode,
             60,
-            Schedule::Walk.duration(),
+            schedule.duration(),
             &config,
         )
         .unwrap();
@@ -31,8 +36,12 @@ fn both(scene: &Scene) -> (Metrics, Metrics) {
 }
 
 fn check_obstacle(scene: &Scene, jerk: bool) {
-    let (r, p) = both(scene);
-    let name = &scene.name;
+    check_obstacle_with(scene, Schedule::Walk, jerk);
+}
+
+fn check_obstacle_with(scene: &Scene, schedule: Schedule, jerk: bool) {
+    let (r, p) = both_with(scene, schedule);
+    let name = format!("{} ({})", scene.name, schedule.name());
     assert!(
         r.swing_collision_frames > 0 || r.penetration_max_mm > 5.0,
         "{name}: reactive should struggle here: {r:?}"
@@ -112,4 +121,85 @@ fn flat_ground_both_modes_agree() {
     assert!((r.pelvis_jerk_rms - p.pelvis_jerk_rms).abs() < 1e-3);
     assert!((r.min_swing_clearance_cm - p.min_swing_clearance_cm).abs() < 0.1);
     assert!((r.stance_float_max_mm - p.stance_float_max_mm).abs() < 1.0);
+}
+
+#[test]
+fn stairs_in_every_direction_predictive_clears_every_step() {
+    for direction in [
+        Direction::B,
+        Direction::LF,
+        Direction::RF,
+        Direction::LB,
+        Direction::RB,
+    ] {
+        let schedule = Schedule::Strafe {
+            direction,
+            run: false,
+        };
+        check_obstacle_with(&scenes::stairs(15, true), schedule, true);
+    }
+}
+
+#[test]
+fn strafing_on_flat_ground_keeps_the_feet_planted() {
+    for direction in Direction::ALL {
+        for run in [false, true] {
+            let (r, p) = both_with(&scenes::flat(), Schedule::Strafe { direction, run });
+            for m in [&r, &p] {
+                assert_eq!(m.skating_ratio, 0.0, "{direction:?} run={run}: {m:?}");
+                assert_eq!(m.swing_collision_frames, 0, "{direction:?}: {m:?}");
+                assert!(m.stance_float_max_mm < 1.0, "{direction:?}: {m:?}");
+            }
+            assert!(
+                p.landing_error_cm_p95.unwrap() <= 1.0,
+                "{direction:?}: {p:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn weaving_up_stairs_predictive_clears_every_step() {
+    let slalom = Schedule::Slalom {
+        amplitude: 25f32.to_radians(),
+        period: 4.0,
+    };
+    let (r, p) = both_with(&scenes::stairs(15, true), slalom);
+    assert!(r.swing_collision_frames > 0, "{r:?}");
+    assert_eq!(p.swing_collision_frames, 0, "{p:?}");
+    assert!(p.penetration_max_mm <= 5.0, "{p:?}");
+    assert!(
+        p.pelvis_jerk_rms * 5.0 <= r.pelvis_jerk_rms,
+        "{p:?} vs {r:?}"
+    );
+}
+
+#[test]
+fn turning_on_flat_ground_both_modes_agree() {
+    for schedule in [
+        Schedule::Slalom {
+            amplitude: 25f32.to_radians(),
+            period: 4.0,
+        },
+        Schedule::Spin {
+            period: 4.0,
+            run: false,
+        },
+    ] {
+        let (r, p) = both_with(&scenes::flat(), schedule);
+        let name = schedule.name();
+        assert_eq!(p.swing_collision_frames, 0, "{name}: {p:?}");
+        assert!(
+            (r.pelvis_jerk_rms - p.pelvis_jerk_rms).abs() < 1e-3,
+            "{name}"
+        );
+        assert!(
+            (r.min_swing_clearance_cm - p.min_swing_clearance_cm).abs() < 0.1,
+            "{name}"
+        );
+        assert!(
+            (r.stance_float_max_mm - p.stance_float_max_mm).abs() < 1.0,
+            "{name}"
+        );
+    }
 }

@@ -60,6 +60,8 @@ pub struct Baked {
     pub joints: Vec<String>,
     /// The legs as measured over the take.
     pub legs: LegMeasures,
+    /// Each foot's leg as measured over the take, in the clip's foot order.
+    pub limbs: Vec<Limb>,
     /// Where detection disagrees with explicitly given phases, one line each.
     pub warnings: Vec<String>,
 }
@@ -75,6 +77,21 @@ pub struct LegMeasures {
     pub thigh: f32,
     /// Knee to ankle.
     pub shin: f32,
+}
+
+/// One leg measured from a take (means over its frames): where its upper joint sits in root
+/// space and which way its middle joint bends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limb {
+    /// Upper joint (hip or shoulder), root space (+X left, +Y up from the floor, +Z forward).
+    pub hip: Vec3,
+    /// Upper joint to middle joint (knee or elbow).
+    pub thigh: f32,
+    /// Middle joint to ankle (or wrist).
+    pub shin: f32,
+    /// Whether the middle joint bends forward (a knee) rather than backward (a quadruped's elbow
+    /// or hock): the sign of the knee's offset from the hip–ankle line along the heading.
+    pub bends_forward: bool,
 }
 
 /// Gait and direction from a file or clip name: `walk`, `run`, `dash`/`sprint`; `back`,
@@ -389,6 +406,25 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         thigh: mean(poses, |p| p[l.hip].0.distance(p[l.knee].0)),
         shin: mean(poses, |p| p[l.knee].0.distance(p[l.ankle].0)),
     };
+    let limbs: Vec<Limb> = bones
+        .feet
+        .iter()
+        .map(|leg| {
+            let mut hip = Vec3::ZERO;
+            let mut bend = 0.0;
+            for p in poses {
+                hip += to_root * (p[leg.hip].0 - root_at(p));
+                let mid = (p[leg.hip].0 + p[leg.ankle].0) * 0.5;
+                bend += (p[leg.knee].0 - mid).dot(forward);
+            }
+            Limb {
+                hip: hip / poses.len().max(1) as f32,
+                thigh: mean(poses, |p| p[leg.hip].0.distance(p[leg.knee].0)),
+                shin: mean(poses, |p| p[leg.knee].0.distance(p[leg.ankle].0)),
+                bends_forward: bend >= 0.0,
+            }
+        })
+        .collect();
     // World ankle and toe tracks; a missing toe is a point ahead of the ankle, fixed in the
     // ankle's frame as it is when that foot is lowest (flat on the ground), 0.35 shin ahead.
     let tracks: Vec<(Vec<Vec3>, Vec<Vec3>)> = bones
@@ -616,6 +652,7 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         lowest_toe,
         joints: s.names.clone(),
         legs,
+        limbs,
         warnings,
     })
 }

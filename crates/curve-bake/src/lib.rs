@@ -28,8 +28,8 @@ pub mod phase;
 use std::path::PathBuf;
 
 pub use bake::{
-    BakeOptions, Baked, FileBake, LegMeasures, bake_bvh, bake_file, bake_gltf, classify, read_clip,
-    write_clip,
+    BakeOptions, Baked, FileBake, LegMeasures, Limb, bake_bvh, bake_file, bake_gltf, classify,
+    read_clip, write_clip,
 };
 pub use bones::{BoneMap, FootBones, MappingFile};
 pub use phase::{ContactThresholds, PhaseReport};

@@ -12,6 +12,8 @@ use predict_core::ik::{TwoBone, solve_two_bone};
 use predict_core::phase::PhasePlacement;
 use predict_core::predict::LegPose;
 
+pub use curve_bake::Limb;
+
 /// Where in every clip the left foot lifts, as a fraction of the clip.
 pub const LEFT_LIFT_FRACTION: f32 = 0.0;
 
@@ -35,6 +37,19 @@ pub struct Rig {
     pub toe_length: f32,
     /// Toe joint height above the sole.
     pub toe_height: f32,
+}
+
+impl Rig {
+    /// The two legs: left (+X) then right, hips at the rig's height, knees bending forward.
+    #[must_use]
+    pub fn limbs(&self) -> [Limb; 2] {
+        [self.hip_half_width, -self.hip_half_width].map(|x| Limb {
+            hip: Vec3::new(x, self.hip_height, 0.0),
+            thigh: self.thigh,
+            shin: self.shin,
+            bends_forward: true,
+        })
+    }
 }
 
 impl Default for Rig {
@@ -183,38 +198,45 @@ pub fn make_gait(rig: &Rig, p: &GaitParams) -> Vec<Clip> {
 /// A standing clip: both feet planted, no swings.
 #[must_use]
 pub fn make_idle(rig: &Rig) -> Clip {
-    let length = 2.0;
-    let feet = (0..2)
-        .map(|side| {
-            let x = if side == 0 {
-                rig.hip_half_width
-            } else {
-                -rig.hip_half_width
-            };
-            let ankle = Vec3::new(x, rig.ankle_height, 0.0);
-            let toe = Vec3::new(x, rig.toe_height, rig.toe_length);
-            FootCurves {
-                ankle_root_space: Vec3Curve::new(vec![
-                    Key::linear(0.0, ankle),
-                    Key::linear(length, ankle),
-                ])
-                .expect("valid"),
-                toe_root_space: Vec3Curve::new(vec![
-                    Key::linear(0.0, toe),
-                    Key::linear(length, toe),
-                ])
-                .expect("valid"),
-            }
+    let feet: Vec<(Vec3, Vec3)> = rig
+        .limbs()
+        .iter()
+        .map(|l| {
+            let x = l.hip.x;
+            (
+                Vec3::new(x, rig.ankle_height, 0.0),
+                Vec3::new(x, rig.toe_height, rig.toe_length),
+            )
         })
         .collect();
+    make_stand(&feet)
+}
+
+/// A standing clip for any number of feet: each foot's ankle and toe (root space) held still,
+/// no swings.
+///
+/// # Panics
+/// If a position is not finite.
+#[must_use]
+pub fn make_stand(feet: &[(Vec3, Vec3)]) -> Clip {
+    let length = 2.0;
+    let hold = |p: Vec3| {
+        Vec3Curve::new(vec![Key::linear(0.0, p), Key::linear(length, p)]).expect("finite keys")
+    };
     Clip {
         schema_version: CLIP_SCHEMA_VERSION,
         name: "Idle".into(),
         gait: Gait::Idle,
         direction: Direction::F,
-        phases: predict_core::phase::PhaseCurves::new(length, true, vec![vec![], vec![]])
+        phases: predict_core::phase::PhaseCurves::new(length, true, vec![vec![]; feet.len()])
             .expect("valid"),
-        feet,
+        feet: feet
+            .iter()
+            .map(|&(ankle, toe)| FootCurves {
+                ankle_root_space: hold(ankle),
+                toe_root_space: hold(toe),
+            })
+            .collect(),
         sync_markers: Vec::new(),
         root_velocity: Vec3::ZERO,
     }
@@ -224,19 +246,38 @@ pub fn make_idle(rig: &Rig) -> Clip {
 /// rig's hip height, the knee from two-bone IK bending forward (the ankle kept within reach).
 #[must_use]
 pub fn leg_pose(rig: &Rig, side: usize, ankle: Vec3, toe: Vec3) -> LegPose {
-    let x = if side == 0 {
-        rig.hip_half_width
+    limb_pose(&rig.limbs()[side], ankle, toe)
+}
+
+/// The direction a limb's knee bends toward, root space: along the foot's heading (ankle to
+/// toe, horizontally; +Z when the toe is right above the ankle), against it for a limb that
+/// bends backward.
+#[must_use]
+pub fn limb_pole(limb: &Limb, ankle: Vec3, toe: Vec3) -> Vec3 {
+    let heading = Vec3::new(toe.x - ankle.x, 0.0, toe.z - ankle.z)
+        .try_normalize()
+        .unwrap_or(Vec3::Z);
+    if limb.bends_forward {
+        heading
     } else {
-        -rig.hip_half_width
-    };
-    let hip = Vec3::new(x, rig.hip_height, 0.0);
-    // Any knee with the right bone lengths seeds the solver; it bends toward +Z.
+        -heading
+    }
+}
+
+/// A whole leg pose in root space from an ankle and toe: the limb's hip, the knee from two-bone
+/// IK bending along the foot's heading (against it for a limb that bends backward), the ankle
+/// kept within reach.
+#[must_use]
+pub fn limb_pose(limb: &Limb, ankle: Vec3, toe: Vec3) -> LegPose {
+    let hip = limb.hip;
+    let pole = limb_pole(limb, ankle, toe);
+    // Any knee with the right bone lengths seeds the solver.
     let seed = TwoBone {
         hip,
-        knee: hip + Vec3::new(0.0, -rig.thigh, 0.0),
-        ankle: hip + Vec3::new(0.0, -rig.thigh - rig.shin, 0.0),
+        knee: hip + Vec3::new(0.0, -limb.thigh, 0.0),
+        ankle: hip + Vec3::new(0.0, -limb.thigh - limb.shin, 0.0),
     };
-    let solved = solve_two_bone(&seed, ankle, Vec3::Z, 0.999);
+    let solved = solve_two_bone(&seed, ankle, pole, 0.999);
     LegPose {
         hip,
         knee: solved.knee,

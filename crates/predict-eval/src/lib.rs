@@ -23,6 +23,7 @@ pub mod plot;
 pub mod scenes;
 pub mod sim;
 
+use predict_core::clip::Direction;
 use predict_core::terrain::{TerrainError, TriangleTerrain};
 
 impl scenes::Scene {
@@ -36,7 +37,9 @@ impl scenes::Scene {
 }
 
 /// Every scenario the evaluator runs, with its gait schedule: each scene of [`scenes::all`]
-/// walked, then runs, walk→run switches and idle→walk→idle on flat ground and stairs.
+/// walked, then runs, walk→run switches and idle→walk→idle on flat ground and stairs, then the
+/// directional schedules (strafes and backward walks up stairs; a weaving path and a body
+/// spinning as it travels, on flat ground and stairs), which need clips in all six directions.
 #[must_use]
 pub fn scenarios() -> Vec<(scenes::Scene, sim::Schedule)> {
     let mut v: Vec<(scenes::Scene, sim::Schedule)> = scenes::all()
@@ -64,5 +67,38 @@ pub fn scenarios() -> Vec<(scenes::Scene, sim::Schedule)> {
             stop: 5.0,
         },
     ));
+    // The other five directions up the stairs, and a body turning round and round as it goes.
+    for d in [
+        Direction::B,
+        Direction::LF,
+        Direction::RF,
+        Direction::LB,
+        Direction::RB,
+    ] {
+        let schedule = sim::Schedule::Strafe {
+            direction: d,
+            run: false,
+        };
+        let mut s = scenes::stairs(15, true);
+        s.name = format!("stairs_up_15cm_{}", schedule.name());
+        v.push((s, schedule));
+    }
+    let spin = sim::Schedule::Spin {
+        period: 4.0,
+        run: false,
+    };
+    let slalom = sim::Schedule::Slalom {
+        amplitude: 25f32.to_radians(),
+        period: 4.0,
+    };
+    for (mut s, schedule) in [
+        (scenes::flat(), slalom),
+        (scenes::stairs(15, true), slalom),
+        (scenes::flat(), spin),
+        (scenes::stairs(15, true), spin),
+    ] {
+        s.name = format!("{}_{}", s.name, schedule.name());
+        v.push((s, schedule));
+    }
     v
 }

@@ -262,6 +262,10 @@ fn main() -> ExitCode {
     }
     for (i, (scene, schedule)) in chosen.iter().enumerate() {
         eprintln!("[{}/{}] {}", i + 1, chosen.len(), scene.name);
+        if let Err(missing) = character.supports(*schedule) {
+            eprintln!("  skipped: {missing}");
+            continue;
+        }
         let Some(terrain) = scene_terrain(scene) else {
             return ExitCode::FAILURE;
         };
@@ -300,7 +304,7 @@ fn main() -> ExitCode {
             }
             if let Some(dir) = &args.plot {
                 let path = dir.join(format!("{}_{fps}hz.png", scene.name));
-                if let Err(e) = write_plot(dir, &path, &terrain, &pair, &config) {
+                if let Err(e) = write_plot(dir, &path, &terrain, &pair) {
                     eprintln!("error: {e}");
                     return ExitCode::FAILURE;
                 }
@@ -380,11 +384,10 @@ fn write_plot(
     path: &std::path::Path,
     terrain: &predict_core::terrain::TriangleTerrain,
     pair: &[predict_eval::sim::Run],
-    config: &PredictConfig,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("{}: {e}", dir.display()))
-        .and_then(|()| predict_eval::plot::write_plot(path, terrain, &pair[0], &pair[1], config))
+        .and_then(|()| predict_eval::plot::write_plot(path, terrain, &pair[0], &pair[1]))
 }
 
 fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
@@ -494,7 +497,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                 }
                 if let Some(dir) = &args.plot {
                     let path = dir.join(format!("{}_{}_{fps}hz.png", take.name, scene.name));
-                    if let Err(e) = write_plot(dir, &path, &terrain, &pair, &config) {
+                    if let Err(e) = write_plot(dir, &path, &terrain, &pair) {
                         eprintln!("error: {e}");
                         return ExitCode::FAILURE;
                     }

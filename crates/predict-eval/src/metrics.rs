@@ -51,8 +51,8 @@ pub struct Metrics {
 }
 
 /// The foot box's vertical gap to the terrain: positive above it, negative below (penetration),
-/// `None` with no ground under it. The box is the foot: its sole `foot_height_modify` below the
-/// ankle along the foot's tilted up, reaching from the ankle toward the toe, turned by the foot's
+/// `None` with no ground under it. The box is the foot: its sole the frame's `foot_height`
+/// (`foot_height_modify`, or the foot's own) below the ankle along the foot's tilted up, reaching from the ankle toward the toe, turned by the foot's
 /// yaw and ground tilt. The gap is how far the box can drop (or must rise) to touch the terrain.
 pub fn foot_gap<T: Terrain + ?Sized>(
     terrain: &T,
@@ -63,7 +63,7 @@ pub fn foot_gap<T: Terrain + ?Sized>(
     let yaw = foot_yaw(f.raw_ankle, f.toe, 0.0);
     let rotation = f.tilt * Quat::from_rotation_y(yaw);
     let reach = Vec3::new(f.toe.x - f.raw_ankle.x, 0.0, f.toe.z - f.raw_ankle.z).length() * 0.5;
-    let centre = f.ankle + rotation * Vec3::new(0.0, half.y - config.foot_height_modify, reach);
+    let centre = f.ankle + rotation * Vec3::new(0.0, half.y - f.foot_height, reach);
     let lift = 1.0;
     let sweep = BoxSweep {
         center: centre + Vec3::Y * lift,
@@ -93,7 +93,7 @@ fn ground_under<T: Terrain + ?Sized>(
         tilt: Quat::IDENTITY,
         ..*f
     };
-    let sole = f.ankle.y - config.foot_height_modify;
+    let sole = f.ankle.y - f.foot_height;
     foot_gap(terrain, &flat, config).map(|gap| sole - gap)
 }
 
@@ -119,13 +119,14 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
     let mut over5 = 0usize;
     let mut foot_frames = 0usize;
     // Per foot, per frame: the foot box's gap to the terrain.
-    let mut gaps = vec![[None::<f32>; 2]; frames.len()];
+    let feet = frames.first().map_or(0, |f| f.foot_count);
+    let mut gaps = vec![[None::<f32>; crate::sim::MAX_FEET]; frames.len()];
     for (k, fr) in frames.iter().enumerate() {
-        for side in 0..2 {
+        for side in 0..feet {
             gaps[k][side] = foot_gap(terrain, &fr.feet[side], config);
         }
     }
-    for side in 0..2 {
+    for side in 0..feet {
         // Swing spans, to find each frame's progress within its swing.
         let mut k = 0;
         while k < frames.len() {
@@ -175,7 +176,7 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
     // Skating (Guided Motion Diffusion's calculate_skating_ratio, on the sole's height over ground).
     let mut skating = 0usize;
     let mut counted = 0usize;
-    for side in 0..2 {
+    for side in 0..feet {
         for k in 1..frames.len() {
             let low = |j: usize| gaps[j][side].is_some_and(|g| g < 0.05);
             counted += 1;
@@ -206,7 +207,7 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
 
     // Landing error: at each touchdown, the prediction made for that swing against the ankle.
     let mut errors = Vec::new();
-    for side in 0..2 {
+    for side in 0..feet {
         for k in 1..frames.len() {
             let (prev, now) = (&frames[k - 1].feet[side], &frames[k].feet[side]);
             if prev.in_swing
@@ -221,7 +222,7 @@ pub fn measure<T: Terrain + ?Sized>(run: &Run, terrain: &T, config: &PredictConf
 
     // Reaction lead: per swing that meets a rise of more than 5 cm over its lift-off ground.
     let mut leads = Vec::new();
-    for side in 0..2 {
+    for side in 0..feet {
         let mut k = 0;
         while k < frames.len() {
             if !frames[k].feet[side].in_swing {

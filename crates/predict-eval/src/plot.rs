@@ -7,7 +7,6 @@
 
 use std::path::Path;
 
-use predict_core::config::PredictConfig;
 use predict_core::terrain::Terrain;
 
 use crate::sim::{Run, ground_height};
@@ -267,7 +266,6 @@ pub fn write_plot<T: Terrain + ?Sized>(
     terrain: &T,
     reactive: &Run,
     predictive: &Run,
-    config: &PredictConfig,
 ) -> Result<(), String> {
     let mut c = Canvas::new();
     let t_max = f64::from(reactive.frames.last().map_or(1.0, |f| f.time)).max(1e-3);
@@ -289,8 +287,8 @@ pub fn write_plot<T: Terrain + ?Sized>(
         "pelvis height, m",
         false,
     );
-    let fh = config.foot_height_modify;
-    let sole = |run: &Run, side: usize| series(run, &|f| f.feet[side].ankle.y - fh);
+    let sole =
+        |run: &Run, side: usize| series(run, &|f| f.feet[side].ankle.y - f.feet[side].foot_height);
     let ground = |side: usize| {
         series(predictive, &|f| {
             let a = f.feet[side].raw_ankle;

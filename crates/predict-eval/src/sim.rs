@@ -3,15 +3,18 @@
 //!
 //! The same input drives both modes; only `is_apply_predict_ik` differs.
 
-use predict_core::blend::SyncGroup;
-use predict_core::clip::Clip;
+use predict_core::blend::{DirectionWeights, HipFacing, SyncGroup};
+use predict_core::clip::{Clip, Direction, Gait};
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::ik::{TwoBone, solve_two_bone};
 use predict_core::predict::{ClipTimes, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
 use predict_core::terrain::{Ray, Terrain, TriangleTerrain};
 
-use crate::gait::{self, GaitParams, Rig};
+use crate::gait::{self, GaitParams, Limb, Rig};
+
+/// The most feet the simulation drives (a quadruped's four; the core's limit).
+pub const MAX_FEET: usize = predict_core::phase::MAX_FEET;
 
 /// Which foot IK drives the legs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -33,19 +36,28 @@ impl Mode {
     }
 }
 
-/// A biped: its rig and clips.
+/// A character: its proportions, legs and clips (two feet or four).
 #[derive(Clone, Debug)]
 pub struct Character {
     /// Name used in reports.
     pub name: String,
-    /// Proportions.
+    /// Proportions (a quadruped's hind legs).
     pub rig: Rig,
+    /// Each foot's leg, in the clips' foot order.
+    pub limbs: Vec<Limb>,
+    /// Each foot's ankle height above its sole when they differ (a quadruped's hind hocks stand
+    /// higher than its front paws' wrists); `None`: every foot uses
+    /// [`Character::config`]'s `foot_height_modify`.
+    pub foot_heights: Option<Vec<f32>>,
     /// Standing clip.
     pub idle: Clip,
     /// Forward walk.
     pub walk: Clip,
     /// Forward run.
     pub run: Clip,
+    /// Walks and runs in the other directions (`B`, `LF`, `RF`, `LB`, `RB`), as many as the
+    /// character has; directional schedules need them.
+    pub directional: Vec<Clip>,
 }
 
 impl Character {
@@ -53,14 +65,83 @@ impl Character {
     #[must_use]
     pub fn generated() -> Self {
         let rig = Rig::default();
+        let directional = [GaitParams::WALK, GaitParams::RUN]
+            .iter()
+            .flat_map(|p| {
+                Direction::ALL
+                    .iter()
+                    .filter(|&&d| d != Direction::F)
+                    .map(move |&d| gait::make_clip(&rig, p, d))
+            })
+            .collect();
         Self {
             name: "generated_biped".into(),
             rig,
+            limbs: rig.limbs().to_vec(),
+            foot_heights: None,
             idle: gait::make_idle(&rig),
-            walk: gait::make_clip(&rig, &GaitParams::WALK, predict_core::clip::Direction::F),
-            run: gait::make_clip(&rig, &GaitParams::RUN, predict_core::clip::Direction::F),
+            walk: gait::make_clip(&rig, &GaitParams::WALK, Direction::F),
+            run: gait::make_clip(&rig, &GaitParams::RUN, Direction::F),
+            directional,
         }
     }
+
+    /// Number of feet.
+    #[must_use]
+    pub fn foot_count(&self) -> usize {
+        self.limbs.len()
+    }
+
+    /// The clip of `gait` (walk or run) travelling `direction`, if the character has it.
+    #[must_use]
+    pub fn clip(&self, gait: Gait, direction: Direction) -> Option<&Clip> {
+        if direction == Direction::F {
+            return match gait {
+                Gait::Walk => Some(&self.walk),
+                Gait::Run => Some(&self.run),
+                _ => None,
+            };
+        }
+        self.directional
+            .iter()
+            .find(|c| c.gait == gait && c.direction == direction)
+    }
+
+    /// Whether the character has every clip `schedule` plays.
+    ///
+    /// # Errors
+    /// A message naming the character and the first missing clip.
+    pub fn supports(&self, schedule: Schedule) -> Result<(), String> {
+        for &direction in schedule.directions() {
+            for gait in [Gait::Walk, Gait::Run] {
+                if self.clip(gait, direction).is_none() {
+                    return Err(format!(
+                        "{}: no {} clip travelling {direction:?} (schedule {})",
+                        self.name,
+                        gait.name(),
+                        schedule.name()
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The walks and runs in other directions than forward among `clips`, the first of each.
+fn directional_clips<'a>(clips: impl Iterator<Item = &'a Clip>) -> Vec<Clip> {
+    let mut out: Vec<Clip> = Vec::new();
+    for c in clips {
+        if matches!(c.gait, Gait::Walk | Gait::Run)
+            && c.direction != Direction::F
+            && !out
+                .iter()
+                .any(|o| o.gait == c.gait && o.direction == c.direction)
+        {
+            out.push(c.clone());
+        }
+    }
+    out
 }
 
 impl Character {
@@ -136,19 +217,22 @@ impl Character {
         Ok(Self {
             name,
             rig,
+            limbs: rig.limbs().to_vec(),
+            foot_heights: None,
             idle: gait::make_idle(&rig),
+            directional: directional_clips(clips.iter()),
             walk,
             run,
         })
     }
 
-    /// A biped from a glTF file: its walk and run animations baked on the fly by `curve-bake`
-    /// (the first animation with each gait; a file without a run walks for both), its legs as
-    /// measured over the walk, and a standing clip made for those legs.
+    /// A character from a glTF file, biped or quadruped: its walk and run animations baked on
+    /// the fly by `curve-bake` (the first animation with each gait; a file without a run walks
+    /// for both), its legs as measured over the walk, and a standing clip made for those legs.
     ///
     /// # Errors
     /// The bake's error naming the file, or a message when no animation walks or the character
-    /// does not have two feet (quadrupeds bake, but the evaluator drives bipeds).
+    /// has more than [`MAX_FEET`] feet.
     pub fn from_gltf(path: &std::path::Path, unit: Option<f32>) -> Result<Self, String> {
         let options = curve_bake::BakeOptions {
             unit,
@@ -170,11 +254,14 @@ impl Character {
         let run = by_name("run")
             .or_else(|| by_gait(predict_core::clip::Gait::Run))
             .unwrap_or(walk);
-        if walk.clip.feet.len() != 2 || run.clip.feet.len() != 2 {
+        let feet = walk.clip.feet.len();
+        if !(2..=MAX_FEET).contains(&feet) || run.clip.feet.len() != feet {
             return Err(format!(
-                "{}: {} feet; the evaluator drives bipeds",
+                "{}: {feet} feet in {}, {} in {}; the evaluator drives 2 to {MAX_FEET}",
                 path.display(),
-                walk.clip.feet.len()
+                walk.clip.name,
+                run.clip.feet.len(),
+                run.clip.name
             ));
         }
         let l = walk.legs;
@@ -205,18 +292,53 @@ impl Character {
         let name = path
             .file_stem()
             .map_or_else(|| "gltf".to_string(), |s| s.to_string_lossy().into_owned());
+        let idle = if feet == 2 {
+            gait::make_idle(&rig)
+        } else {
+            // Each foot stands under its own hip, at its lowest, the toe as at mid-stance.
+            let stand: Vec<(Vec3, Vec3)> = walk
+                .limbs
+                .iter()
+                .enumerate()
+                .map(|(f, limb)| {
+                    let ankle = Vec3::new(limb.hip.x, walk.lowest_ankle[f].max(0.0), limb.hip.z);
+                    let mid = walk.clip.phases.swings(f).first().map_or(0.0, |s| {
+                        s.lift_off + s.duration + 0.5 * (walk.clip.length() - s.duration)
+                    });
+                    let d = walk.clip.toe_root_space(f, mid) - walk.clip.ankle_root_space(f, mid);
+                    (ankle, ankle + d)
+                })
+                .collect();
+            gait::make_stand(&stand)
+        };
+        let limbs = if feet == 2 {
+            // A biped's two legs as its rig has them: one pair of proportions, knees forward.
+            rig.limbs().to_vec()
+        } else {
+            walk.limbs.clone()
+        };
+        let foot_heights = (feet > 2).then(|| {
+            walk.lowest_ankle
+                .iter()
+                .map(|h| h.clamp(0.02, 0.5))
+                .collect()
+        });
         Ok(Self {
             name,
             rig,
-            idle: gait::make_idle(&rig),
+            limbs,
+            foot_heights,
+            idle,
             walk: walk.clip.clone(),
             run: run.clip.clone(),
+            directional: directional_clips(file.baked.iter().map(|b| &b.clip)),
         })
     }
 }
 
 /// How the character moves over time: movement (0 idle, 1 moving) and gait (0 walk, 1 run)
-/// weights as functions of time.
+/// weights, and the travel direction relative to the body, as functions of time. The root always
+/// travels along +Z; a directional schedule turns the body instead.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Schedule {
     /// Walk the whole time.
@@ -235,6 +357,96 @@ pub enum Schedule {
         /// End of walking.
         stop: f32,
     },
+    /// Walk or run the whole time with the clips of one direction: for `LF` the body faces
+    /// 90° to the right of the path and strafes left along it, for `B` it walks backward.
+    Strafe {
+        /// The direction the clips travel, relative to the body.
+        direction: Direction,
+        /// Run instead of walk.
+        run: bool,
+    },
+    /// Walk or run along the path while the body turns steadily left, once round every
+    /// `period` seconds: the travel direction relative to the body sweeps through `F`, `RF`,
+    /// `RB`, `B`, `LB`, `LF` (the hips turn backward between 60° and 120° off forward). The
+    /// velocity stays on the path while the body turns, which the predictor does not model (it
+    /// turns the velocity with the body, SPEC §4.1).
+    Spin {
+        /// Seconds per whole turn.
+        period: f32,
+        /// Run instead of walk.
+        run: bool,
+    },
+    /// Walk forward weaving left and right: the body's yaw swings ±`amplitude` radians every
+    /// `period` seconds and the velocity turns with it (a curved path, as SPEC §4.1 predicts).
+    Slalom {
+        /// Peak yaw off the path, radians.
+        amplitude: f32,
+        /// Seconds per left–right cycle.
+        period: f32,
+    },
+}
+
+/// Which way the body faces and the character travels relative to it, and how fast the body
+/// turns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Heading {
+    /// Travel direction in root space, radians from +Z (forward) toward +X (left).
+    pub angle: f32,
+    /// The body's yaw in the world, radians about +Y (0 faces +Z).
+    pub yaw: f32,
+    /// 0: sideways motion uses the hips-forward clips (`LF`, `RF`); 1: the hips-backward ones
+    /// (`LB`, `RB`); between, both.
+    pub hips_back: f32,
+    /// The body's yaw rate, radians per second (counter-clockwise seen from above).
+    pub yaw_rate: f32,
+}
+
+impl Heading {
+    /// A heading straight along one direction's clips.
+    #[must_use]
+    pub fn of(direction: Direction) -> Self {
+        use core::f32::consts::{FRAC_PI_2, PI};
+        let (angle, hips_back) = match direction {
+            Direction::F => (0.0, 0.0),
+            Direction::B => (PI, 0.0),
+            Direction::LF => (FRAC_PI_2, 0.0),
+            Direction::RF => (-FRAC_PI_2, 0.0),
+            Direction::LB => (FRAC_PI_2, 1.0),
+            Direction::RB => (-FRAC_PI_2, 1.0),
+        };
+        Self {
+            angle,
+            yaw: 0.0 - angle,
+            hips_back,
+            yaw_rate: 0.0,
+        }
+    }
+
+    /// The travel direction in root space.
+    #[must_use]
+    pub fn travel(&self) -> Vec3 {
+        Vec3::new(self.angle.sin(), 0.0, self.angle.cos())
+    }
+
+    /// The body's rotation in the world.
+    #[must_use]
+    pub fn rotation(&self) -> Quat {
+        Quat::from_rotation_y(self.yaw)
+    }
+
+    /// Weights of the six directional clips, indexed by [`Direction::index`] (ALS's velocity
+    /// blend, the hips-forward and hips-backward blends mixed by `hips_back`).
+    #[must_use]
+    pub fn weights(&self) -> [f32; 6] {
+        let v = self.travel();
+        let front = DirectionWeights::from_velocity(v, HipFacing::Forward).0;
+        let h = self.hips_back.clamp(0.0, 1.0);
+        if h == 0.0 {
+            return front;
+        }
+        let back = DirectionWeights::from_velocity(v, HipFacing::Backward).0;
+        core::array::from_fn(|i| front[i] * (1.0 - h) + back[i] * h)
+    }
 }
 
 impl Schedule {
@@ -251,6 +463,56 @@ impl Schedule {
                     .min(((stop - t) / 0.5).clamp(0.0, 1.0));
                 (m, 0.0)
             }
+            Self::Strafe { run, .. } | Self::Spin { run, .. } => (1.0, if run { 1.0 } else { 0.0 }),
+            Self::Slalom { .. } => (1.0, 0.0),
+        }
+    }
+
+    /// The travel direction relative to the body at time `t`.
+    #[must_use]
+    pub fn heading(self, t: f32) -> Heading {
+        use core::f32::consts::{PI, TAU};
+        match self {
+            Self::Strafe { direction, .. } => Heading::of(direction),
+            Self::Spin { period, .. } => {
+                // The body turns left at a constant rate, so the path swings to its right.
+                let turned = (TAU * t / period).rem_euclid(TAU);
+                let angle = if turned > PI { TAU - turned } else { -turned };
+                let off = angle.abs();
+                let u = ((off - PI / 3.0) / (PI / 3.0)).clamp(0.0, 1.0);
+                Heading {
+                    angle,
+                    yaw: turned,
+                    hips_back: u * u * (3.0 - 2.0 * u),
+                    yaw_rate: TAU / period,
+                }
+            }
+            Self::Slalom { amplitude, period } => {
+                let w = TAU / period;
+                Heading {
+                    yaw: amplitude * (w * t).sin(),
+                    yaw_rate: amplitude * w * (w * t).cos(),
+                    ..Heading::default()
+                }
+            }
+            _ => Heading::default(),
+        }
+    }
+
+    /// The directions whose clips the schedule plays.
+    #[must_use]
+    pub fn directions(self) -> &'static [Direction] {
+        match self {
+            Self::Strafe { direction, .. } => match direction {
+                Direction::F => &[Direction::F],
+                Direction::B => &[Direction::B],
+                Direction::LF => &[Direction::LF],
+                Direction::RF => &[Direction::RF],
+                Direction::LB => &[Direction::LB],
+                Direction::RB => &[Direction::RB],
+            },
+            Self::Spin { .. } => &Direction::ALL,
+            _ => &[Direction::F],
         }
     }
 
@@ -258,21 +520,38 @@ impl Schedule {
     #[must_use]
     pub fn duration(self) -> f32 {
         match self {
-            Self::Walk => 8.0,
-            Self::Run => 3.4,
+            Self::Walk | Self::Strafe { run: false, .. } | Self::Slalom { .. } => 8.0,
+            Self::Run | Self::Strafe { run: true, .. } => 3.4,
             Self::WalkToRun { at } => at + (12.0 - 1.4 * at) / 3.5,
             Self::IdleWalkIdle { stop, .. } => stop + 1.5,
+            // Diagonal blends travel at about 0.8 of the clips' speed on average.
+            Self::Spin { run: false, .. } => 10.0,
+            Self::Spin { run: true, .. } => 4.0,
         }
     }
 
     /// Name used in reports.
     #[must_use]
     pub fn name(self) -> &'static str {
+        const WALKS: [&str; 6] = [
+            "walk_F", "walk_B", "walk_LF", "walk_RF", "walk_LB", "walk_RB",
+        ];
+        const RUNS: [&str; 6] = ["run_F", "run_B", "run_LF", "run_RF", "run_LB", "run_RB"];
         match self {
             Self::Walk => "walk",
             Self::Run => "run",
             Self::WalkToRun { .. } => "walk_to_run",
             Self::IdleWalkIdle { .. } => "idle_walk_idle",
+            Self::Strafe { direction, run } => {
+                if run {
+                    RUNS[direction.index()]
+                } else {
+                    WALKS[direction.index()]
+                }
+            }
+            Self::Spin { run: false, .. } => "walk_spin",
+            Self::Spin { run: true, .. } => "run_spin",
+            Self::Slalom { .. } => "walk_slalom",
         }
     }
 }
@@ -292,6 +571,8 @@ pub struct FootFrame {
     pub knee: Vec3,
     /// Ground tilt applied to the foot (`tilt * animated rotation`).
     pub tilt: Quat,
+    /// The ankle's height above the sole (`foot_height_modify`, or the foot's own).
+    pub foot_height: f32,
     /// Whether the foot is in a swing.
     pub in_swing: bool,
     /// Whether the IK target was out of the leg's reach.
@@ -307,10 +588,22 @@ pub struct Frame {
     pub time: f32,
     /// Root position, world space.
     pub root: Vec3,
+    /// Root (body) rotation, world space.
+    pub rotation: Quat,
     /// Pelvis height, world space (root + hip height + pelvis offset).
     pub pelvis: f32,
-    /// The feet.
-    pub feet: [FootFrame; 2],
+    /// The feet: the first [`Frame::foot_count`] are the character's (use [`Frame::feet`]).
+    pub feet: [FootFrame; MAX_FEET],
+    /// How many feet the character has.
+    pub foot_count: usize,
+}
+
+impl Frame {
+    /// The character's feet, in the clips' foot order.
+    #[must_use]
+    pub fn feet(&self) -> &[FootFrame] {
+        &self.feet[..self.foot_count]
+    }
 }
 
 /// A whole run.
@@ -418,6 +711,8 @@ pub enum Driver<'a> {
         move_weight: f32,
         /// 0 walking, 1 running.
         run_weight: f32,
+        /// Travel direction relative to the body.
+        heading: Heading,
     },
     /// A baked take.
     Take(&'a Take),
@@ -430,6 +725,15 @@ impl Driver<'_> {
         match self {
             Self::Gait { character, .. } => character.rig,
             Self::Take(take) => take.rig,
+        }
+    }
+
+    /// Each foot's leg.
+    #[must_use]
+    pub fn limbs(&self) -> &[Limb] {
+        match self {
+            Self::Gait { character, .. } => &character.limbs,
+            Self::Take(take) => &take.limbs,
         }
     }
 }
@@ -447,23 +751,65 @@ pub struct Walker {
     time: f64,
     progress: f32,
     travelled: Vec3,
-    predicted: [Option<Vec3>; 2],
+    predicted: [Option<Vec3>; MAX_FEET],
 }
 
 impl Walker {
-    /// A walker at the path's start (`z = 0`) whose root follows the ground under `x = 0` for
-    /// `z ∈ [from, to]`.
+    /// A biped walker at the path's start (`z = 0`) whose root follows the ground under `x = 0`
+    /// for `z ∈ [from, to]`.
     #[must_use]
     pub fn new(terrain: &TriangleTerrain, mode: Mode, from: f32, to: f32) -> Self {
+        Self::with_feet(terrain, mode, from, to, 2)
+    }
+
+    /// A walker for `character` as [`Walker::new`] makes one for the generated biped: as many
+    /// feet as it has, each at its own ankle height when the feet differ.
+    ///
+    /// # Panics
+    /// If the character has no feet, more than [`MAX_FEET`], or invalid foot heights (the
+    /// [`Character`] constructors never make such).
+    #[must_use]
+    pub fn for_character(
+        terrain: &TriangleTerrain,
+        mode: Mode,
+        from: f32,
+        to: f32,
+        character: &Character,
+    ) -> Self {
+        let mut w = Self::with_feet(terrain, mode, from, to, character.foot_count());
+        if let Some(h) = &character.foot_heights {
+            w.ik =
+                w.ik.with_foot_heights(h)
+                    .expect("one finite height per foot");
+        }
+        w
+    }
+
+    /// A walker as [`Walker::new`] for a character with `feet` feet.
+    ///
+    /// # Panics
+    /// If `feet` is 0 or more than [`MAX_FEET`].
+    #[must_use]
+    pub fn with_feet(
+        terrain: &TriangleTerrain,
+        mode: Mode,
+        from: f32,
+        to: f32,
+        feet: usize,
+    ) -> Self {
+        assert!(
+            (1..=MAX_FEET).contains(&feet),
+            "a walker drives 1 to {MAX_FEET} feet, not {feet}"
+        );
         Self {
             mode,
-            ik: FootIk::new(2),
+            ik: FootIk::new(feet),
             profile: RootProfile::new(terrain, from, to),
             frame: 0,
             time: 0.0,
             progress: 0.0,
             travelled: Vec3::ZERO,
-            predicted: [None; 2],
+            predicted: [None; MAX_FEET],
         }
     }
 
@@ -510,15 +856,18 @@ impl Walker {
         input: &FrameInput<'_>,
         config: &PredictConfig,
         time: f32,
-        hip_height: f32,
+        driver: &Driver<'_>,
     ) -> Result<Frame, SolveError> {
-        let legs: [LegPose; 2] = [input.legs[0], input.legs[1]];
+        let mut heights = [0.0; MAX_FEET];
+        for (f, h) in heights.iter_mut().enumerate().take(input.legs.len()) {
+            *h = self.ik.foot_height(f, config);
+        }
         let output = self.ik.update(input, terrain, config)?;
         Ok(record(
             time,
-            input.root_position,
-            hip_height,
-            &legs,
+            input,
+            driver.rig().hip_height,
+            (driver.limbs(), &heights),
             output,
             self.mode,
             &mut self.predicted,
@@ -529,6 +878,9 @@ impl Walker {
     ///
     /// # Errors
     /// [`SolveError`] if the solver refuses the frame (an invalid configuration).
+    ///
+    /// # Panics
+    /// If the driver's foot count is not the walker's.
     pub fn step(
         &mut self,
         terrain: &TriangleTerrain,
@@ -544,72 +896,112 @@ impl Walker {
         let dt = if first { 0.0 } else { dt };
         let time = self.time + f64::from(dt);
         let t = time as f32;
-        let rig = driver.rig();
-        let mut legs = [LegPose::default(); 2];
+        let limbs = driver.limbs();
+        let feet = limbs.len();
+        assert_eq!(
+            feet,
+            self.ik.foot_count(),
+            "the walker was made for another foot count"
+        );
+        let mut legs = [LegPose::default(); MAX_FEET];
+        let legs = &mut legs[..feet];
         let frame = match driver {
             Driver::Gait {
                 character,
                 move_weight: m,
                 run_weight: w,
+                heading,
             } => {
-                let clips = [&character.idle, &character.walk, &character.run];
-                let weights = [(1.0 - m).max(0.0), m * (1.0 - w), m * w];
+                let directions = heading.weights();
+                let mut clips = vec![&character.idle, &character.walk, &character.run];
+                let f = directions[Direction::F.index()];
+                let mut weights = vec![(1.0 - m).max(0.0), m * (1.0 - w) * f, m * w * f];
+                // The other directions join while they weigh anything (the core blends at most
+                // 12 clips, and keeps no state per clip between frames).
+                for c in &character.directional {
+                    let share = if c.gait == Gait::Run { w } else { 1.0 - w };
+                    let weight = m * share * directions[c.direction.index()];
+                    if weight > 0.0 {
+                        clips.push(c);
+                        weights.push(weight);
+                    }
+                }
                 // Keep a sliver of idle so the weights never all vanish.
-                let weights = if weights.iter().sum::<f32>() <= 0.0 {
-                    [1.0, 0.0, 0.0]
-                } else {
-                    weights
-                };
-                let lengths = clips.map(Clip::length);
+                if weights.iter().sum::<f32>() <= 0.0 {
+                    weights.iter_mut().for_each(|x| *x = 0.0);
+                    weights[0] = 1.0;
+                }
+                let lengths: Vec<f32> = clips.iter().map(|c| c.length()).collect();
                 let group = SyncGroup::new(&lengths, &weights).map_err(SolveError::Blend)?;
                 let leader_length = lengths[group.leader()];
                 // Followers keep the leader's progress; the root travels what the blended feet
-                // cover.
+                // cover along the travel direction.
+                let travel = heading.travel();
                 let speed: f32 = group
                     .weights()
                     .iter()
                     .zip(&clips)
-                    .map(|(b, c)| b * c.root_velocity.length() * c.length())
+                    .map(|(b, c)| b * c.root_velocity.dot(travel) * c.length())
                     .sum::<f32>()
                     / leader_length;
                 self.progress = (self.progress + dt / leader_length).rem_euclid(1.0);
-                self.travelled.z += speed * dt;
-                let times = lengths.map(|l| self.progress * l);
+                let rotation = heading.rotation();
+                let path = rotation * travel;
+                self.travelled.x += path.x * speed * dt;
+                self.travelled.z += path.z * speed * dt;
+                let times: Vec<f32> = lengths.iter().map(|l| self.progress * l).collect();
+                // Extruded scenes are level across the path, so off-centre roots share its profile.
                 let (root_y, slope) = self.profile.at(self.travelled.z);
-                let root = Vec3::new(0.0, root_y, self.travelled.z);
+                let root = Vec3::new(self.travelled.x, root_y, self.travelled.z);
+                let mut ankles = Vec::with_capacity(clips.len());
+                let mut toes = Vec::with_capacity(clips.len());
                 for (side, leg) in legs.iter_mut().enumerate() {
-                    let ankle = group
-                        .reblend(&[0, 1, 2].map(|i| clips[i].ankle_root_space(side, times[i])));
-                    let toe =
-                        group.reblend(&[0, 1, 2].map(|i| clips[i].toe_root_space(side, times[i])));
-                    *leg = gait::leg_pose(&rig, side, ankle, toe);
+                    ankles.clear();
+                    toes.clear();
+                    for (c, &ct) in clips.iter().zip(&times) {
+                        ankles.push(c.ankle_root_space(side, ct));
+                        toes.push(c.toe_root_space(side, ct));
+                    }
+                    *leg =
+                        gait::limb_pose(&limbs[side], group.reblend(&ankles), group.reblend(&toes));
                 }
+                let velocity = path * speed;
                 let input = FrameInput {
                     dt,
                     root_position: root,
-                    root_rotation: Quat::IDENTITY,
-                    root_velocity: Vec3::new(0.0, slope * speed, speed),
-                    yaw_rate: 0.0,
+                    root_rotation: rotation,
+                    root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
+                    yaw_rate: heading.yaw_rate,
                     clips: &clips,
                     weights: &weights,
                     times: ClipTimes::PerClip(&times),
-                    legs: &legs,
+                    legs,
                     run_weight: w,
                     moving: m > 0.05,
                 };
-                self.solve(terrain, &input, &config, t, rig.hip_height)?
+                self.solve(terrain, &input, &config, t, &driver)?
             }
             Driver::Take(take) => {
                 let clip = &take.clip;
+                // The body turned so the take's own travel runs along +Z.
                 let velocity = clip.root_velocity;
-                self.travelled = Vec3::new(velocity.x, 0.0, velocity.z) * t;
+                let flat = Vec3::new(velocity.x, 0.0, velocity.z);
+                let speed = flat.length();
+                let heading = Heading {
+                    angle: if speed > 0.0 {
+                        velocity.x.atan2(velocity.z)
+                    } else {
+                        0.0
+                    },
+                    ..Heading::default()
+                };
+                self.travelled = Vec3::Z * (speed * t);
                 let (root_y, slope) = self.profile.at(self.travelled.z);
-                let root = Vec3::new(self.travelled.x, root_y, self.travelled.z);
+                let root = Vec3::new(0.0, root_y, self.travelled.z);
                 let times = [t];
                 for (side, leg) in legs.iter_mut().enumerate() {
-                    *leg = gait::leg_pose(
-                        &rig,
-                        side,
+                    *leg = gait::limb_pose(
+                        &limbs[side],
                         clip.ankle_root_space(side, t),
                         clip.toe_root_space(side, t),
                     );
@@ -617,21 +1009,17 @@ impl Walker {
                 let input = FrameInput {
                     dt,
                     root_position: root,
-                    root_rotation: Quat::IDENTITY,
-                    root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
+                    root_rotation: heading.rotation(),
+                    root_velocity: Vec3::new(0.0, slope * speed, speed),
                     yaw_rate: 0.0,
                     clips: &[clip],
                     weights: &[1.0],
                     times: ClipTimes::PerClip(&times),
-                    legs: &legs,
-                    run_weight: if clip.gait == predict_core::clip::Gait::Walk {
-                        0.0
-                    } else {
-                        1.0
-                    },
+                    legs,
+                    run_weight: if clip.gait == Gait::Walk { 0.0 } else { 1.0 },
                     moving: true,
                 };
-                self.solve(terrain, &input, &config, t, rig.hip_height)?
+                self.solve(terrain, &input, &config, t, &driver)?
             }
         };
         self.frame += 1;
@@ -644,6 +1032,10 @@ impl Walker {
 ///
 /// # Errors
 /// [`SolveError`] if the solver refuses a frame (an invalid configuration).
+///
+/// # Panics
+/// If the character lacks a clip the schedule plays (see [`Character::supports`]): those
+/// directions would silently play nothing.
 pub fn simulate(
     terrain: &TriangleTerrain,
     character: &Character,
@@ -653,13 +1045,17 @@ pub fn simulate(
     duration: f32,
     config: &PredictConfig,
 ) -> Result<Run, SolveError> {
+    if let Err(missing) = character.supports(schedule) {
+        panic!("{missing}");
+    }
     let dt = 1.0 / fps as f32;
     let frames = (duration * fps as f32).round() as usize;
     let top_speed = [&character.walk, &character.run]
         .iter()
         .map(|c| c.root_velocity.length())
         .fold(0.0, f32::max);
-    let mut walker = Walker::new(terrain, mode, -1.0, top_speed * duration + 2.0);
+    let mut walker =
+        Walker::for_character(terrain, mode, -1.0, top_speed * duration + 2.0, character);
     let mut out = Vec::with_capacity(frames);
     for k in 0..frames {
         let (move_weight, run_weight) = schedule.weights(k as f32 * dt);
@@ -667,6 +1063,7 @@ pub fn simulate(
             character,
             move_weight,
             run_weight,
+            heading: schedule.heading(k as f32 * dt),
         };
         out.push(walker.step(terrain, driver, config, dt)?);
     }
@@ -682,21 +1079,24 @@ pub fn simulate(
 /// pelvis offset applied, and the landing predicted for each swing remembered until touchdown.
 fn record(
     time: f32,
-    root: Vec3,
+    input: &FrameInput<'_>,
     hip_height: f32,
-    legs: &[LegPose; 2],
+    (limbs, foot_heights): (&[Limb], &[f32; MAX_FEET]),
     output: &predict_core::predict::FrameOutput,
     mode: Mode,
-    predicted: &mut [Option<Vec3>; 2],
+    predicted: &mut [Option<Vec3>; MAX_FEET],
 ) -> Frame {
     let targets = output.targets;
+    let (root, rotation) = (input.root_position, input.root_rotation);
     let mut frame = Frame {
         time,
         root,
+        rotation,
         pelvis: root.y + hip_height + targets.pelvis_offset.y,
+        foot_count: input.legs.len(),
         ..Frame::default()
     };
-    for side in 0..2 {
+    for (side, leg) in input.legs.iter().enumerate() {
         let debug = &output.debug[side];
         if debug.in_swing {
             if debug.swing_progress == 0.0 || predicted[side].is_none() {
@@ -709,22 +1109,25 @@ fn record(
         } else {
             predicted[side] = None;
         }
-        let leg = legs[side];
         let offset = targets.pelvis_offset;
-        let hip = root + leg.hip + offset;
+        let world = |p: Vec3| root + rotation * p;
+        let hip = world(leg.hip) + offset;
         let bone = TwoBone {
             hip,
-            knee: root + leg.knee + offset,
-            ankle: root + leg.ankle + offset,
+            knee: world(leg.knee) + offset,
+            ankle: world(leg.ankle) + offset,
         };
-        let solved = solve_two_bone(&bone, targets.feet()[side].ankle_world, Vec3::Z, 0.999);
+        let pole = rotation * gait::limb_pole(&limbs[side], leg.ankle, leg.toe);
+        let target = &targets.feet()[side];
+        let solved = solve_two_bone(&bone, target.ankle_world, pole, 0.999);
         frame.feet[side] = FootFrame {
-            raw_ankle: root + leg.ankle,
+            raw_ankle: world(leg.ankle),
             ankle: solved.ankle,
-            toe: root + leg.toe,
+            toe: world(leg.toe),
             hip,
             knee: solved.knee,
-            tilt: targets.feet()[side].tilt,
+            tilt: target.tilt,
+            foot_height: foot_heights[side],
             in_swing: debug.in_swing,
             over_reach: solved.over_reach,
             predicted_landing: predicted[side],
@@ -742,6 +1145,8 @@ pub struct Take {
     pub clip: Clip,
     /// Proportions: hip positions, bone lengths, hip height.
     pub rig: Rig,
+    /// The two legs.
+    pub limbs: Vec<Limb>,
 }
 
 impl Take {
@@ -763,6 +1168,7 @@ impl Take {
             name: baked.clip.name.clone(),
             clip: baked.clip,
             rig,
+            limbs: rig.limbs().to_vec(),
         })
     }
 }
@@ -783,7 +1189,7 @@ pub fn simulate_take(
     let dt = 1.0 / fps as f32;
     let frames = (clip.length() * fps as f32).floor() as usize;
     let reach = clip.root_velocity.length() * clip.length() + 2.0;
-    let mut walker = Walker::new(terrain, mode, -reach, reach);
+    let mut walker = Walker::with_feet(terrain, mode, -reach, reach, take.limbs.len());
     let mut out = Vec::with_capacity(frames);
     for _ in 0..frames {
         out.push(walker.step(terrain, Driver::Take(take), config, dt)?);

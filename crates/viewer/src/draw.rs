@@ -178,37 +178,62 @@ fn sweep(g: &mut Geometry, s: &BoxSweep, toi: Option<f32>, color: [f32; 4], hit:
 
 /// One character from a frame's joints: pelvis, spine and head fixed above the hips (sized for
 /// a leg of `leg` metres, hip to ankle), legs as solved (hip, knee, ankle), feet tilted to the
-/// ground.
+/// ground. A quadruped (four feet: hind legs first) gets a spine from its hind to its front hips
+/// and a head ahead of the front ones instead of a torso and arms.
 pub fn character(g: &mut Geometry, frame: &Frame, leg: f32, color: [f32; 4]) {
     let k = (leg / 0.93).clamp(0.1, 10.0);
-    let [l, r] = &frame.feet;
-    let mid = (l.hip + r.hip) * 0.5;
+    let feet = frame.feet();
+    if let [l, r, ..] = feet {
+        let mid = (l.hip + r.hip) * 0.5;
+        bone(g, l.hip, r.hip, 0.035 * k, color);
+        if let [_, _, fl, fr] = feet {
+            let front = (fl.hip + fr.hip) * 0.5;
+            bone(g, fl.hip, fr.hip, 0.035 * k, color);
+            bone(g, mid, front, 0.05 * k, color);
+            let ahead = (front - mid).normalize_or(Vec3::Z);
+            let head = front + ahead * (0.15 * k) + Vec3::Y * (0.08 * k);
+            bone(g, front, head, 0.03 * k, color);
+            solid_box(g, head, Vec3::splat(0.06 * k), frame.rotation, color);
+        } else {
+            torso(
+                g,
+                mid,
+                (l.hip - r.hip).length() * 0.5,
+                k,
+                frame.rotation,
+                color,
+            );
+        }
+    }
+    for foot in feet {
+        bone(g, foot.hip, foot.knee, 0.04 * k, color);
+        bone(g, foot.knee, foot.ankle, 0.035 * k, color);
+        let toe = foot.ankle + foot.tilt * (foot.toe - foot.raw_ankle);
+        bone(g, foot.ankle, toe, 0.03 * k, color);
+    }
+}
+
+/// A biped's spine, head and arms above the middle of its hips (`half` apart), turned with the
+/// body.
+fn torso(g: &mut Geometry, mid: Vec3, half: f32, k: f32, rotation: Quat, color: [f32; 4]) {
     let chest = mid + Vec3::Y * (0.48 * k);
     let neck = chest + Vec3::Y * (0.1 * k);
-    bone(g, l.hip, r.hip, 0.035 * k, color);
     bone(g, mid, chest, 0.05 * k, color);
     bone(g, chest, neck, 0.03 * k, color);
     let head = neck + Vec3::Y * (0.12 * k);
-    solid_box(g, head, Vec3::splat(0.09 * k), Quat::IDENTITY, color);
-    let half = (l.hip - r.hip).length() * 0.5;
+    solid_box(g, head, Vec3::splat(0.09 * k), rotation, color);
     for side in [-1.0f32, 1.0] {
-        let shoulder = chest + Vec3::X * ((half + 0.09 * k) * side);
-        let elbow = shoulder + Vec3::new(0.03 * side, -0.28, 0.0) * k;
+        let shoulder = chest + rotation * (Vec3::X * ((half + 0.09 * k) * side));
+        let elbow = shoulder + rotation * (Vec3::new(0.03 * side, -0.28, 0.0) * k);
         bone(g, chest, shoulder, 0.03 * k, color);
         bone(g, shoulder, elbow, 0.028 * k, color);
         bone(
             g,
             elbow,
-            elbow + Vec3::new(0.0, -0.25, 0.04) * k,
+            elbow + rotation * (Vec3::new(0.0, -0.25, 0.04) * k),
             0.025 * k,
             color,
         );
-    }
-    for foot in &frame.feet {
-        bone(g, foot.hip, foot.knee, 0.04 * k, color);
-        bone(g, foot.knee, foot.ankle, 0.035 * k, color);
-        let toe = foot.ankle + foot.tilt * (foot.toe - foot.raw_ankle);
-        bone(g, foot.ankle, toe, 0.03 * k, color);
     }
 }
 
@@ -337,7 +362,7 @@ fn prediction(g: &mut Geometry, live: &Live) {
 fn reactive_traces(g: &mut Geometry, live: &Live, side: usize) {
     let config = ReactiveConfig::default();
     let frame = live.frame(side);
-    for foot in &frame.feet {
+    for foot in frame.feet() {
         let top = Vec3::new(
             foot.raw_ankle.x,
             frame.root.y + config.trace_above,

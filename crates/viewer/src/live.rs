@@ -8,7 +8,7 @@ use predict_core::glam::Vec3;
 use predict_core::terrain::TriangleTerrain;
 use predict_eval::metrics::{Metrics, measure};
 use predict_eval::scenes::Scene;
-use predict_eval::sim::{Character, Driver, Frame, Mode, Run, Schedule, Take, Walker};
+use predict_eval::sim::{Character, Driver, Frame, Heading, Mode, Run, Schedule, Take, Walker};
 
 /// Length of the path every scene provides, metres (the scenes span `z ∈ [−2, 14]`).
 const PATH_END: f32 = 12.0;
@@ -85,7 +85,7 @@ pub enum Body {
     /// A biped driven by its walk and run clips: the generated one, or a glTF character.
     Biped(Box<Character>),
     /// A BVH take baked on the fly.
-    Take(Take),
+    Take(Box<Take>),
 }
 
 impl Body {
@@ -95,7 +95,7 @@ impl Body {
         Self::Biped(Box::new(Character::generated()))
     }
 
-    /// Loads a character file: a `.bvh` take, or a `.glb`/`.gltf` biped whose walk and run
+    /// Loads a character file: a `.bvh` take, or a `.glb`/`.gltf` biped or quadruped whose walk and run
     /// animations are baked on the fly (curve-bake).
     ///
     /// # Errors
@@ -106,7 +106,7 @@ impl Body {
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
         match ext.as_deref() {
             Some("bvh") => Take::from_bvh(path)
-                .map(Self::Take)
+                .map(|t| Self::Take(Box::new(t)))
                 .map_err(|e| e.to_string()),
             Some("glb" | "gltf") => {
                 Character::from_gltf(path, None).map(|c| Self::Biped(Box::new(c)))
@@ -233,7 +233,10 @@ impl Live {
                 (-reach, reach)
             }
         };
-        [Mode::Predictive, Mode::Reactive].map(|m| Walker::new(&scene.terrain, m, from, to))
+        [Mode::Predictive, Mode::Reactive].map(|m| match body {
+            Body::Biped(c) => Walker::for_character(&scene.terrain, m, from, to, c),
+            Body::Take(t) => Walker::with_feet(&scene.terrain, m, from, to, t.limbs.len()),
+        })
     }
 
     /// Back to the first frame (keeps scene, character and configuration).
@@ -350,12 +353,22 @@ impl Live {
         }
     }
 
-    fn driver(&self, (move_weight, run_weight): (f32, f32)) -> Driver<'_> {
+    /// Travel direction relative to the body at simulated time `t`: the scenario's (strafes,
+    /// turns), forward under keyboard control.
+    fn heading_at(&self, t: f32) -> Heading {
+        match self.control {
+            Control::Scripted => self.scene.schedule.heading(t),
+            Control::Keyboard => Heading::default(),
+        }
+    }
+
+    fn driver(&self, (move_weight, run_weight): (f32, f32), t: f32) -> Driver<'_> {
         match &self.body {
             Body::Biped(character) => Driver::Gait {
                 character,
                 move_weight,
                 run_weight,
+                heading: self.heading_at(t),
             },
             Body::Take(take) => Driver::Take(take),
         }
@@ -370,9 +383,9 @@ impl Live {
         let mut pelvis = None;
         let steps = (duration * self.fps as f32).ceil() as usize + 2;
         for _ in 0..steps {
-            let weights = self.weights_at(ahead.time() + dt);
-            let Ok(frame) = ahead.step(&self.scene.terrain, self.driver(weights), &self.config, dt)
-            else {
+            let t = ahead.time() + dt;
+            let driver = self.driver(self.weights_at(t), t);
+            let Ok(frame) = ahead.step(&self.scene.terrain, driver, &self.config, dt) else {
                 break;
             };
             path.push(frame.feet[foot].ankle);
@@ -397,6 +410,7 @@ impl Live {
             self.time() + dt
         };
         self.weights = self.weights_at(time);
+        let heading = self.heading_at(time);
         for side in [PREDICTIVE, REACTIVE] {
             let (move_weight, run_weight) = self.weights;
             let driver = match &self.body {
@@ -404,6 +418,7 @@ impl Live {
                     character,
                     move_weight,
                     run_weight,
+                    heading,
                 },
                 Body::Take(take) => Driver::Take(take),
             };

@@ -126,10 +126,28 @@ fn a_gltf_biped_walks_in_the_viewer() {
     let body = Body::load(&shared("characters/CesiumMan.glb")).unwrap();
     assert_eq!(body.name(), "CesiumMan");
     assert_walks(body, "stairs_up_15cm", 240);
-    // The Fox bakes but has four feet: a clear error, not a panic.
-    let fox = shared("characters/Fox.glb");
-    let e = Body::load(&fox).unwrap_err();
-    assert!(e.contains("Fox.glb"), "{e}");
+}
+
+#[test]
+fn a_quadruped_walks_in_the_viewer_on_four_feet() {
+    let body = Body::load(&shared("characters/Fox.glb")).unwrap();
+    assert_eq!(body.name(), "Fox");
+    let mut l = Live::new(
+        LoadedScene::scenario("flat").unwrap(),
+        body,
+        PredictConfig::default(),
+        60,
+    );
+    for _ in 0..60 {
+        l.step();
+    }
+    assert!(l.error.is_none(), "{:?}", l.error);
+    let frame = l.frame(PREDICTIVE);
+    assert_eq!(frame.feet().len(), 4);
+    assert!(frame.feet().iter().any(|f| f.in_swing));
+    let mut g = viewer::render::Geometry::default();
+    viewer::draw::character(&mut g, frame, 1.0, [1.0; 4]);
+    assert!(!g.triangles.is_empty());
 }
 
 #[test]
@@ -147,7 +165,7 @@ fn the_skinned_mesh_follows_the_solved_legs() {
         .draw(&mut g, l.frame(PREDICTIVE), [1.0; 4]);
     assert!(g.triangles.len() > 100);
     let frame = l.frame(PREDICTIVE);
-    for foot in &frame.feet {
+    for foot in frame.feet() {
         // Some vertex of the foot's and shin's flesh lies around each solved joint.
         for (joint, reach) in [(foot.ankle, 0.1), (foot.knee, 0.1), (foot.hip, 0.12)] {
             let near = g

@@ -271,6 +271,8 @@ pub struct FootIk {
     was_running: Option<bool>,
     initialized: bool,
     queries: u64,
+    /// Per-foot `foot_height_modify`, when the feet differ (a quadruped's paws and hocks).
+    foot_heights: Option<[f32; MAX_FEET]>,
     output: FrameOutput,
 }
 
@@ -292,6 +294,7 @@ impl FootIk {
             was_running: None,
             initialized: false,
             queries: 0,
+            foot_heights: None,
             output: FrameOutput {
                 targets: IkTargets::new(count),
                 predictive: IkTargets::new(count),
@@ -301,6 +304,56 @@ impl FootIk {
                 reactive_ran: false,
                 debug: [FootDebug::default(); MAX_FEET],
             },
+        }
+    }
+
+    /// Number of feet the solver drives.
+    #[must_use]
+    pub fn foot_count(&self) -> usize {
+        self.count
+    }
+
+    /// Gives each foot its own ankle height above the sole, overriding the configuration's
+    /// `foot_height_modify` foot by foot: a quadruped's front paws and hind hocks stand at
+    /// different heights.
+    ///
+    /// ```
+    /// use predict_core::predict::FootIk;
+    /// let ik = FootIk::new(4).with_foot_heights(&[0.15, 0.15, 0.06, 0.06]).unwrap();
+    /// assert_eq!(ik.foot_height(2, &Default::default()), 0.06);
+    /// // One height per foot, finite and not negative.
+    /// assert!(FootIk::new(2).with_foot_heights(&[0.1]).is_err());
+    /// assert!(FootIk::new(2).with_foot_heights(&[0.1, f32::NAN]).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`SolveError::BadInput`] (`"foot_heights"`) unless there is one finite, non-negative
+    /// height per foot.
+    pub fn with_foot_heights(mut self, heights: &[f32]) -> Result<Self, SolveError> {
+        if heights.len() != self.count || !heights.iter().all(|h| h.is_finite() && *h >= 0.0) {
+            return Err(SolveError::BadInput("foot_heights"));
+        }
+        let mut all = [0.0; MAX_FEET];
+        all[..self.count].copy_from_slice(heights);
+        self.foot_heights = Some(all);
+        Ok(self)
+    }
+
+    /// Foot `f`'s ankle height above its sole: its own (see
+    /// [`with_foot_heights`](Self::with_foot_heights)) or `config.foot_height_modify`.
+    #[must_use]
+    pub fn foot_height(&self, f: usize, config: &PredictConfig) -> f32 {
+        match self.foot_heights {
+            Some(h) if f < self.count => h[f],
+            _ => config.foot_height_modify,
+        }
+    }
+
+    /// The configuration as foot `f` sees it (its own `foot_height_modify`).
+    fn foot_config(&self, f: usize, config: &PredictConfig) -> PredictConfig {
+        PredictConfig {
+            foot_height_modify: self.foot_height(f, config),
+            ..*config
         }
     }
 
@@ -437,6 +490,7 @@ impl FootIk {
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
             if swinging && !was {
+                let config = &self.foot_config(f, config);
                 self.lift(
                     f,
                     input,
@@ -448,6 +502,7 @@ impl FootIk {
                     config,
                 );
             } else if !swinging && was {
+                let config = &self.foot_config(f, config);
                 self.land(f, input, &raw, terrain, config);
             }
             let foot = &mut self.feet[f];
@@ -462,9 +517,9 @@ impl FootIk {
         }
 
         // Predictive targets.
-        let fh = config.foot_height_modify;
         let mut predictive = IkTargets::new(n);
         for (f, t) in predictive.feet_mut().iter_mut().enumerate() {
+            let fh = self.foot_height(f, config);
             let foot = &self.feet[f];
             let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
                 (Some(plan), true) => {
@@ -599,6 +654,7 @@ impl FootIk {
         #[allow(clippy::needless_range_loop)] // indexes per-foot arrays and `self` together
         for f in 0..self.count {
             let toe = root + input.root_rotation * input.legs[f].toe;
+            let config = &self.foot_config(f, config);
             // The animated foot may be mid-swing: look for ground under it at root height.
             let ankle = Vec3::new(raw[f].x, root.y + config.foot_height_modify, raw[f].z);
             let found = self.stance_ground(ankle, toe, terrain, config, f);
