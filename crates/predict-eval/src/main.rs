@@ -24,9 +24,10 @@ OPTIONS:
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
                         generated biped (repeatable); each take plays once over each scene
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
-    --character PATH    a glTF biped (.glb/.gltf) instead of the generated one, its walk and
-                        run animations baked on the fly (see curve-bake), or a folder of
-                        baked clips (curve-bake bake --out DIR); over every scene
+    --character PATH    a glTF biped or quadruped (.glb/.gltf) instead of the generated one,
+                        its walk and run animations baked on the fly (see curve-bake), or a
+                        folder of baked clips (curve-bake bake --out DIR); over every scene
+                        (directional schedules only with clips in all six directions)
     --unit M            metres per unit of the --character file (default 1)
     --terrain FILE.glb  also run on this glTF terrain (repeatable; then only these unless
                         --scenario is given); the character walks along +Z from the origin

@@ -195,7 +195,10 @@ impl Character {
             .cloned()
             .unwrap_or_else(|| walk.clone());
         if walk.feet.len() != 2 || run.feet.len() != 2 {
-            return Err(format!("{}: the evaluator drives bipeds", dir.display()));
+            return Err(format!(
+                "{}: a folder of baked clips drives bipeds only (baked clips carry no leg measures); load a quadruped from its glTF",
+                dir.display()
+            ));
         }
         let lowest = |f: &dyn Fn(f32) -> f32| {
             (0..=64)
@@ -892,6 +895,7 @@ impl Walker {
             is_apply_predict_ik: self.mode == Mode::Predictive,
             ..*config
         };
+        use core::f32::consts::{PI, TAU};
         let first = self.frame == 0;
         let dt = if first { 0.0 } else { dt };
         let time = self.time + f64::from(dt);
@@ -935,17 +939,34 @@ impl Walker {
                 let group = SyncGroup::new(&lengths, &weights).map_err(SolveError::Blend)?;
                 let leader_length = lengths[group.leader()];
                 // Followers keep the leader's progress; the root travels what the blended feet
-                // cover along the travel direction.
-                let travel = heading.travel();
-                let speed: f32 = group
+                // cover: the blended clips' own velocity, root space.
+                let blended = group
                     .weights()
                     .iter()
                     .zip(&clips)
-                    .map(|(b, c)| b * c.root_velocity.dot(travel) * c.length())
-                    .sum::<f32>()
+                    .map(|(b, c)| c.root_velocity * *b * c.length())
+                    .sum::<Vec3>()
                     / leader_length;
+                let flat = Vec3::new(blended.x, 0.0, blended.z);
+                let speed = flat.length();
+                // The clips may drift off the heading (a baked walk rarely runs straight along
+                // +Z): turn the body by that drift, so the path runs where the schedule says.
+                let (travel, drift) = if speed > 0.0 {
+                    let d = flat.x.atan2(flat.z) - heading.angle;
+                    // Into (−π, π]: a backward walk's −0 sideways component reads as −π.
+                    let d = if d > PI {
+                        d - TAU
+                    } else if d <= -PI {
+                        d + TAU
+                    } else {
+                        d
+                    };
+                    (flat / speed, d)
+                } else {
+                    (heading.travel(), 0.0)
+                };
                 self.progress = (self.progress + dt / leader_length).rem_euclid(1.0);
-                let rotation = heading.rotation();
+                let rotation = Quat::from_rotation_y(heading.yaw - drift);
                 let path = rotation * travel;
                 self.travelled.x += path.x * speed * dt;
                 self.travelled.z += path.z * speed * dt;
@@ -987,12 +1008,14 @@ impl Walker {
                 let velocity = clip.root_velocity;
                 let flat = Vec3::new(velocity.x, 0.0, velocity.z);
                 let speed = flat.length();
+                let angle = if speed > 0.0 {
+                    velocity.x.atan2(velocity.z)
+                } else {
+                    0.0
+                };
                 let heading = Heading {
-                    angle: if speed > 0.0 {
-                        velocity.x.atan2(velocity.z)
-                    } else {
-                        0.0
-                    },
+                    angle,
+                    yaw: 0.0 - angle,
                     ..Heading::default()
                 };
                 self.travelled = Vec3::Z * (speed * t);
