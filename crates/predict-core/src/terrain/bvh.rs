@@ -474,6 +474,12 @@ impl Terrain for TriangleTerrain {
         } else {
             Vec3::ZERO
         };
+        // Per axis of the box frame: the boxes' first offset, step, its reciprocal (when the
+        // boxes advance along it) and the footprint's half extent.
+        let axes = [
+            (offsets[0].x, step.x, 1.0 / step.x, half.x),
+            (offsets[0].z, step.z, 1.0 / step.z, half.z),
+        ];
         let aabb_half = Vec3::new(
             half.x * ax.x.abs() + half.z * az.x.abs(),
             half.y,
@@ -529,7 +535,11 @@ impl Terrain for TriangleTerrain {
                     if corners[0].y.max(corners[1].y).max(corners[2].y) < floor {
                         continue;
                     }
-                    let local = super::narrow::to_box_frame(&corners.map(|p| p - origin), ax, az);
+                    let local = super::narrow::to_box_frame(
+                        &super::narrow::offset(&corners, origin),
+                        ax,
+                        az,
+                    );
                     // Boxes sit at `offsets[0] + i·step`: only those whose footprint can overlap
                     // the triangle's footprint bounds need the narrow phase.
                     let (lo, hi) = (
@@ -537,12 +547,9 @@ impl Terrain for TriangleTerrain {
                         local[0].max(local[1]).max(local[2]),
                     );
                     let (mut i0, mut i1) = (0.0f32, (n - 1) as f32);
-                    for (o, st, l, h, e) in [
-                        (offsets[0].x, step.x, lo.x, hi.x, half.x),
-                        (offsets[0].z, step.z, lo.z, hi.z, half.z),
-                    ] {
+                    for ((o, st, inv, e), (l, h)) in axes.iter().zip([(lo.x, hi.x), (lo.z, hi.z)]) {
                         if st.abs() > 1e-6 {
-                            let (a, b) = ((l - e - o) / st, (h + e - o) / st);
+                            let (a, b) = ((l - e - o) * inv, (h + e - o) * inv);
                             i0 = i0.max(a.min(b) - 1e-3);
                             i1 = i1.min(a.max(b) + 1e-3);
                         } else if l - e > o + 1e-4 || h + e < o - 1e-4 {
@@ -556,7 +563,19 @@ impl Terrain for TriangleTerrain {
                     for b in (crate::math::ceil(i0) as usize)
                         ..=(crate::math::floor(i1).min((n - 1) as f32) as usize)
                     {
-                        let t = local.map(|p| p - offsets[b]);
+                        // The narrow phase's own first rejects, on this box's footprint and
+                        // reach, before moving the triangle into its frame (conservative: the
+                        // narrow phase tests the same bounds exactly).
+                        let (blo, bhi) = (lo - offsets[b], hi - offsets[b]);
+                        if bhi.y < -half.y - limits[b] - 1e-4
+                            || blo.x > half.x + 1e-4
+                            || bhi.x < -half.x - 1e-4
+                            || blo.z > half.z + 1e-4
+                            || bhi.z < -half.z - 1e-4
+                        {
+                            continue;
+                        }
+                        let t = super::narrow::offset(&local, offsets[b]);
                         if let Some(h) = super::narrow::sweep_down_local(&t, half, limits[b])
                             && best[b].is_none_or(|(old, _)| h.toi < old.toi)
                         {

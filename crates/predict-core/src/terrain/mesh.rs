@@ -52,7 +52,12 @@ impl Mesh {
 
     #[inline]
     pub(crate) fn triangle(&self, i: usize) -> [Vec3; 3] {
-        self.triangles[i].map(|v| self.vertices[v as usize])
+        let [a, b, c] = self.triangles[i];
+        [
+            self.vertices[a as usize],
+            self.vertices[b as usize],
+            self.vertices[c as usize],
+        ]
     }
 }
 
@@ -136,7 +141,7 @@ impl PreparedSweep {
     /// The narrow phase against one triangle (world-space corners).
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
-        let t: Tri = corners.map(|c| c - self.origin);
+        let t: Tri = narrow::offset(corners, self.origin);
         if self.vertical {
             let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
             // Height reject before turning the triangle into the box frame.
@@ -160,6 +165,8 @@ pub(crate) struct PreparedRay {
     dir: Vec3,
     inv_dir: Vec3,
     pub(crate) max_distance: f32,
+    /// Straight down (`-Y`), the ground traces' case: node tests need no slabs.
+    down: bool,
 }
 
 impl PreparedRay {
@@ -170,19 +177,23 @@ impl PreparedRay {
             dir,
             inv_dir: dir.recip(),
             max_distance: ray.max_distance,
+            down: dir == Vec3::NEG_Y,
         })
     }
 
     #[inline]
     pub(crate) fn enter(&self, min: Vec3, max: Vec3, limit: f32) -> Option<f32> {
         let grow = Vec3::splat(1e-4);
-        slab(
-            min - self.origin - grow,
-            max - self.origin + grow,
-            self.dir,
-            self.inv_dir,
-            limit,
-        )
+        let (lo, hi) = (min - self.origin - grow, max - self.origin + grow);
+        if self.down {
+            // Moving down by t the ray is at height −t: inside from −hi.y to −lo.y.
+            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
+                return None;
+            }
+            let (t0, t1) = ((-hi.y).max(0.0), (-lo.y).min(limit));
+            return (t0 <= t1).then_some(t0);
+        }
+        slab(lo, hi, self.dir, self.inv_dir, limit)
     }
 
     /// As [`PreparedSweep::nearest_in`]: `(distance, back face, triangle)` of the nearest hit.
@@ -206,7 +217,7 @@ impl PreparedRay {
 
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<(f32, bool)> {
-        narrow::ray_tri(&corners.map(|c| c - self.origin), self.dir, limit)
+        narrow::ray_tri(&narrow::offset(corners, self.origin), self.dir, limit)
     }
 
     pub(crate) fn hit(&self, mesh: &Mesh, distance: f32, back_face: bool, triangle: u32) -> RayHit {

@@ -43,7 +43,7 @@ impl Poly {
     }
 
     /// Keeps the part where `dist(p) <= 0` (Sutherland–Hodgman against one plane; `dist` is affine).
-    #[inline]
+    #[inline(always)]
     fn clip_by(&mut self, dist: impl Fn(Vec3) -> f32) {
         let mut d = [0.0f32; MAX_POLY];
         let (mut inside, mut outside) = (0, 0);
@@ -146,7 +146,8 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
                 h = h.max(p.y);
                 l = l.min(p.y);
             }
-            if h < bottom - max_distance {
+            // Out of reach, or wholly above the box: no hit, and no contact to work out.
+            if h < bottom - max_distance || l > top {
                 return None;
             }
             // Contact: the mean of the clipped vertices at the highest height (a face, an edge or a point).
@@ -189,7 +190,15 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
 /// A triangle in a yaw-rotated box's frame: `(p·axis_x, p.y, p·axis_z)` for each corner.
 #[inline]
 pub(crate) fn to_box_frame(t: &Tri, axis_x: Vec3, axis_z: Vec3) -> Tri {
-    t.map(|p| Vec3::new(p.dot(axis_x), p.y, p.dot(axis_z)))
+    let f = |p: Vec3| Vec3::new(p.dot(axis_x), p.y, p.dot(axis_z));
+    [f(t[0]), f(t[1]), f(t[2])]
+}
+
+/// Every corner of `t` minus `origin` (spelled out: `array::map` is not always inlined in the
+/// hot loops).
+#[inline]
+pub(crate) fn offset(t: &Tri, origin: Vec3) -> Tri {
+    [t[0] - origin, t[1] - origin, t[2] - origin]
 }
 
 /// Back from a yaw-rotated box's frame to world axes (the inverse of [`to_box_frame`]).
