@@ -247,6 +247,7 @@ impl Clip {
     ///
     /// # Panics
     /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[inline]
     #[must_use]
     pub fn ankle_root_space(&self, foot: usize, time: f32) -> Vec3 {
         self.sample(&self.feet[foot].ankle_root_space, time)
@@ -256,6 +257,7 @@ impl Clip {
     ///
     /// # Panics
     /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[inline]
     #[must_use]
     pub fn toe_root_space(&self, foot: usize, time: f32) -> Vec3 {
         self.sample(&self.feet[foot].toe_root_space, time)

@@ -40,6 +40,7 @@ pub struct IkTargets {
 
 impl IkTargets {
     /// Targets for `count` feet (at most [`MAX_FEET`]), all at their defaults.
+    #[inline]
     #[must_use]
     pub fn new(count: usize) -> Self {
         Self {

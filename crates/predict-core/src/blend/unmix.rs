@@ -108,18 +108,21 @@ impl SyncGroup {
     }
 
     /// Index of the leader: the clip with the highest weight (the first of equals).
+    #[inline]
     #[must_use]
     pub fn leader(&self) -> usize {
         self.leader
     }
 
     /// Normalised weights, summing to 1.
+    #[inline]
     #[must_use]
     pub fn weights(&self) -> &[f32] {
         &self.weights[..self.len]
     }
 
     /// Clip lengths, seconds.
+    #[inline]
     #[must_use]
     pub fn lengths(&self) -> &[f32] {
         &self.lengths[..self.len]
@@ -134,6 +137,7 @@ impl SyncGroup {
     /// Each clip's own value from the blended value `C` of a curve that scales with clip length
     /// (`CurrentAnimTime`, or an `UptoDown` curve of clips placed by rule (c)):
     /// `F_n = C·T_n / Σ T_i·B_i`; the leader's value is `L = C·T_L / Σ T_i·B_i`.
+    #[inline]
     #[must_use]
     pub fn unmix(&self, blended: f32) -> PerClip {
         let mut values = [0.0; MAX_BLEND_CLIPS];
@@ -163,6 +167,7 @@ impl SyncGroup {
 
     /// Per-clip values given directly (engines such as Bevy expose each clip's time), copied into
     /// the group's fixed-size form. Extra values are ignored; missing ones are 0.
+    #[inline]
     #[must_use]
     pub fn per_clip(&self, values: &[f32]) -> PerClip {
         let mut out = [0.0; MAX_BLEND_CLIPS];
@@ -176,6 +181,7 @@ impl SyncGroup {
     }
 
     /// The blended value `C = Σ B_i·v_i` of per-clip values, as the engine mixes curves.
+    #[inline]
     #[must_use]
     pub fn mix(&self, per_clip: &[f32]) -> f32 {
         self.weights()

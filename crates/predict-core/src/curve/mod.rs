@@ -232,14 +232,24 @@ impl<T: CurveValue> Curve<T> {
     pub fn sample_clamped(&self, time: f32) -> T {
         let keys = &self.keys;
         let last = keys.len() - 1;
-        // Index of the first key after `time`; NaN compares false and lands on 0.
-        let next = keys.partition_point(|k| k.time <= time);
-        if next == 0 {
+        // Before the first key (NaN compares false and lands here too) or from the last on.
+        if !(time >= keys[0].time) {
             return keys[0].value;
         }
-        if next > last {
+        if time >= keys[last].time {
             return keys[last].value;
         }
+        // `last >= 1` from here. Baked curves have evenly spaced keys: guess the segment from
+        // the time's place in the domain, and search only when the guess misses.
+        let (t0, t1) = (keys[0].time, keys[last].time);
+        let guess = ((time - t0) / (t1 - t0) * last as f32) as usize;
+        let i = guess.min(last - 1);
+        let next = if keys[i].time <= time && time < keys[i + 1].time {
+            i + 1
+        } else {
+            // Index of the first key after `time` (keys are strictly increasing).
+            keys.partition_point(|k| k.time <= time)
+        };
         segment(&keys[next - 1], &keys[next], time)
     }
 

@@ -263,6 +263,7 @@ impl PhaseCurves {
     /// `time` as a clip time: wrapped into `[0, length)` for a looping clip, clamped to
     /// `[0, length]` otherwise. Advance a playhead with `wrap_time(t + dt)` so that
     /// [`events`](Self::events) reports every event exactly once.
+    #[inline]
     #[must_use]
     pub fn wrap_time(&self, time: f32) -> f32 {
         if self.looping {
@@ -276,6 +277,7 @@ impl PhaseCurves {
     ///
     /// # Panics
     /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[inline]
     #[must_use]
     pub fn swing_at(&self, foot: usize, time: f32) -> Option<SwingProgress> {
         let swings = &self.feet[foot];
@@ -318,6 +320,7 @@ impl PhaseCurves {
     ///
     /// # Panics
     /// If `foot` is not below [`foot_count`](Self::foot_count).
+    #[inline]
     #[must_use]
     pub fn remaining_swing(&self, foot: usize, time: f32) -> f32 {
         self.swing_at(foot, time).map_or(0.0, |s| s.remaining)

@@ -65,6 +65,7 @@ impl UpperHull {
     }
 
     /// The hull's height at progress `x`, clamped to its ends; `None` for an empty hull.
+    #[inline]
     #[must_use]
     pub fn height_at(&self, x: f32) -> Option<f32> {
         let p = self.points();
@@ -81,6 +82,7 @@ impl UpperHull {
     }
 
     /// The highest the hull gets over `[a, b]` (clamped to its ends); `None` for an empty hull.
+    #[inline]
     #[must_use]
     pub fn max_over(&self, a: f32, b: f32) -> Option<f32> {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };

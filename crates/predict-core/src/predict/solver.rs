@@ -16,7 +16,7 @@ use crate::ik::ground_tilt;
 use crate::math::{cos, sin};
 use crate::phase::MAX_FEET;
 use crate::reactive::{ReactiveConfig, ReactiveFootIk};
-use crate::targets::{IkTargets, approach};
+use crate::targets::{FootTarget, IkTargets, approach};
 use crate::terrain::{Terrain, TerrainError};
 
 /// The animated pose of one leg this frame, root space (+Z forward, +Y up), before any IK.
@@ -622,14 +622,30 @@ impl FootIk {
         for (f, t) in targets.feet_mut().iter_mut().enumerate() {
             let (p, r) = (predictive.feet()[f], reactive.feet()[f]);
             let a = alphas[f];
-            t.offset_world = r.offset_world.lerp(p.offset_world, a);
+            // Wholly one side (the common case) takes it as it is: no blend to round.
+            let from = if a >= 1.0 {
+                p
+            } else if a <= 0.0 {
+                r
+            } else {
+                FootTarget {
+                    offset_world: r.offset_world.lerp(p.offset_world, a),
+                    tilt: r.tilt.slerp(p.tilt, a),
+                    ..p
+                }
+            };
+            t.offset_world = from.offset_world;
             t.ankle_world = raw[f] + t.offset_world;
-            t.tilt = r.tilt.slerp(p.tilt, a);
+            t.tilt = from.tilt;
             t.alpha = 1.0;
         }
-        targets.pelvis_offset = reactive
-            .pelvis_offset
-            .lerp(predictive.pelvis_offset, pelvis_alpha);
+        targets.pelvis_offset = if pelvis_alpha >= 1.0 {
+            predictive.pelvis_offset
+        } else {
+            reactive
+                .pelvis_offset
+                .lerp(predictive.pelvis_offset, pelvis_alpha)
+        };
 
         let out = &mut self.output;
         out.targets = targets;

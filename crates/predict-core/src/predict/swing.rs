@@ -43,6 +43,7 @@ impl SwingPlan {
     /// the raw ankle shifted from the start ground to the landing ground (eased), then lifted so
     /// the foot box (its sole `foot_height` below the ankle, tilted with the ground) stays on or
     /// above the hull where the box is, plus the clearance.
+    #[inline]
     #[must_use]
     pub fn pose_at(
         &self,
@@ -98,8 +99,12 @@ impl SwingPlan {
     }
 
     /// The foot's ground tilt at swing progress `u`.
+    #[inline]
     #[must_use]
     pub fn tilt_at(&self, u: f32) -> Quat {
+        if self.start_tilt == self.end_tilt {
+            return self.start_tilt; // level or one slope from lift-off to landing
+        }
         self.start_tilt.slerp(self.end_tilt, smootherstep(u))
     }
 }
