@@ -150,6 +150,31 @@ proptest! {
     }
 
     #[test]
+    fn sampling_finds_the_segment_the_time_falls_in(
+        curve in linear_float_curve(),
+        even in any::<bool>(),
+        t in -2.0f32..20.0,
+    ) {
+        // Evenly spaced keys (the guess hits) or the generator's uneven ones (it may miss).
+        let keys: Vec<Key<f32>> = if even {
+            curve.keys().iter().enumerate().map(|(i, k)| Key::linear(i as f32 * 0.25, k.value)).collect()
+        } else {
+            curve.keys().to_vec()
+        };
+        let curve = FloatCurve::new(keys.clone()).unwrap();
+        // The segment by a plain search, sampled as a two-key curve.
+        let next = keys.partition_point(|k| k.time <= t);
+        let expected = if next == 0 {
+            keys[0].value
+        } else if next == keys.len() {
+            keys[keys.len() - 1].value
+        } else {
+            FloatCurve::new(keys[next - 1..=next].to_vec()).unwrap().sample_clamped(t)
+        };
+        prop_assert_eq!(curve.sample_clamped(t).to_bits(), expected.to_bits());
+    }
+
+    #[test]
     fn looping_is_continuous_across_the_seam(curve in linear_float_curve(), eps in 1e-4f32..1e-2) {
         // Make it seamless: the last key repeats the first value.
         let mut keys = curve.keys().to_vec();

@@ -153,6 +153,14 @@ impl PreparedSweep {
             h.point = narrow::from_box_frame(h.point, ax, az);
             Some(h)
         } else {
+            // The swept box's world bounds against the triangle's, before the 13 axes.
+            let reach = self.dir * limit;
+            let lo = reach.min(Vec3::ZERO) - self.aabb_half - Vec3::splat(1e-4);
+            let hi = reach.max(Vec3::ZERO) + self.aabb_half + Vec3::splat(1e-4);
+            let (tlo, thi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+            if tlo.cmpgt(hi).any() || thi.cmplt(lo).any() {
+                return None;
+            }
             narrow::sweep_box_tri(&t, &self.basis, self.half, self.dir, limit)
         }
     }
