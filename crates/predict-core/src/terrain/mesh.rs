@@ -72,7 +72,10 @@ pub(crate) struct PreparedSweep {
     half: Vec3,
     /// Half extents of the box's world AABB.
     aabb_half: Vec3,
+    /// Upright box moving straight down: the clipping narrow phase.
     vertical: bool,
+    /// Moving straight down (upright or tilted): node tests need no slabs.
+    down: bool,
 }
 
 impl PreparedSweep {
@@ -90,6 +93,7 @@ impl PreparedSweep {
             half: sweep.half_extents,
             aabb_half,
             vertical: is_vertical(&basis, dir),
+            down: dir == Vec3::NEG_Y,
         })
     }
 
@@ -100,7 +104,7 @@ impl PreparedSweep {
         let grow = self.aabb_half + Vec3::splat(1e-4);
         let lo = min - self.origin - grow;
         let hi = max - self.origin + grow;
-        if self.vertical {
+        if self.vertical || self.down {
             // Moving down by t, the box's AABB meets [lo, hi] when its bottom −t is below hi.y
             // and its top −t above lo.y (both already grown by the half height).
             if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {

@@ -256,7 +256,8 @@ pub(crate) fn sweep_box_tri(
             enter_axis = if s > 0.0 { -l } else { l };
         }
         exit = exit.min(b);
-        enter <= exit
+        // Separated on this axis for the whole sweep, or first touching beyond the reach.
+        enter <= exit && enter <= max_distance && exit >= 0.0
     };
 
     if !test(n) {
