@@ -67,6 +67,9 @@ impl IkTargets {
 #[inline]
 #[must_use]
 pub fn approach(current: f32, target: f32, speed: f32, dt: f32) -> f32 {
+    if current == target {
+        return current; // settled: the usual case, and no `exp` to pay for
+    }
     let k = 1.0 - crate::math::exp(-speed.max(0.0) * dt.max(0.0));
     current + (target - current) * k
 }
