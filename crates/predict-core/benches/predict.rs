@@ -182,6 +182,15 @@ fn benches(c: &mut Criterion) {
         probe.ik.prediction_queries() > lifts_before,
         "the benchmarked frame must be a lift-off"
     );
+    if let Some(q) = probe.ik.output().debug[0].profile.query {
+        eprintln!(
+            "lift event: a profile of {} boxes over {:.2} m; FootIk is {} bytes ({} of them the output and debug record)",
+            q.count,
+            q.start.distance(q.end),
+            core::mem::size_of::<FootIk>(),
+            core::mem::size_of::<predict_core::predict::FrameOutput>()
+        );
+    }
 
     let mut g = c.benchmark_group("predict");
     g.bench_function("lift_event", |b| {
@@ -191,6 +200,22 @@ fn benches(c: &mut Criterion) {
                 ..w
             },
             |mut x| step(&mut x, &clip, &terrain, &config, t_lift, dt),
+            BatchSize::SmallInput,
+        )
+    });
+    // The same lift-off without transition sweeps (one section: no profile query), to show
+    // what the profile costs within a lift event.
+    let flat_config = PredictConfig {
+        transition_sub_section_length: 100.0,
+        ..config
+    };
+    g.bench_function("lift_event_without_transitions", |b| {
+        b.iter_batched(
+            || Walker {
+                ik: w.ik.clone(),
+                ..w
+            },
+            |mut x| step(&mut x, &clip, &terrain, &flat_config, t_lift, dt),
             BatchSize::SmallInput,
         )
     });
