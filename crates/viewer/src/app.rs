@@ -128,7 +128,11 @@ impl ViewerApp {
             ui.radio_value(&mut self.live.control, Control::Keyboard, "keyboard");
         });
         if self.live.control == Control::Keyboard {
-            ui.label("Hold W to walk, W + Shift to run.");
+            ui.label(if self.live.body.has_all_directions() {
+                "Hold W to walk, Shift to run; S backward, A and D to strafe."
+            } else {
+                "Hold W to walk, W + Shift to run (this character has no strafing clips)."
+            });
         }
         ui.separator();
         ui.heading("View");
@@ -184,7 +188,7 @@ impl ViewerApp {
                 let path = PathBuf::from(&self.character_path);
                 match Body::load(&path) {
                     Ok(body) => {
-                        let gltf = matches!(body, Body::Biped(_));
+                        let gltf = matches!(&body, Body::Biped(c) if c.foot_count() == 2);
                         self.live.set_body(body);
                         self.live.mesh = None;
                         if gltf {
@@ -218,17 +222,21 @@ impl ViewerApp {
     }
 
     fn advance(&mut self, ui: &Ui) {
-        let (dt, walk, run, typing) = ui.input(|i| {
+        let (dt, keys) = ui.input(|i| {
             (
                 i.stable_dt.min(0.1),
-                i.key_down(Key::W),
-                i.modifiers.shift,
-                false,
+                crate::live::Steer {
+                    forward: i.key_down(Key::W),
+                    back: i.key_down(Key::S),
+                    left: i.key_down(Key::A),
+                    right: i.key_down(Key::D),
+                    run: i.modifiers.shift,
+                },
             )
         });
-        let typing = typing || ui.ctx().egui_wants_keyboard_input();
+        let typing = ui.ctx().egui_wants_keyboard_input();
         if self.live.control == Control::Keyboard && !typing {
-            self.live.steer(walk, walk && run, dt);
+            self.live.steer(keys, dt);
         }
         if self.playback.paused {
             return;

@@ -89,18 +89,42 @@ pub enum Body {
 }
 
 impl Body {
+    /// Whether the character has walks and runs in all six directions (the keyboard's strafes
+    /// and backward walk need them; a take plays as recorded).
+    #[must_use]
+    pub fn has_all_directions(&self) -> bool {
+        match self {
+            Self::Biped(c) => c
+                .supports(Schedule::Spin {
+                    period: 1.0,
+                    run: false,
+                })
+                .is_ok(),
+            Self::Take(_) => false,
+        }
+    }
+
     /// The generated biped.
     #[must_use]
     pub fn generated() -> Self {
         Self::Biped(Box::new(Character::generated()))
     }
 
-    /// Loads a character file: a `.bvh` take, or a `.glb`/`.gltf` biped or quadruped whose walk and run
-    /// animations are baked on the fly (curve-bake).
+    /// Loads a character file: a `.bvh` take, or a `.glb`/`.gltf` biped or quadruped whose walk
+    /// and run animations are baked on the fly (curve-bake), in metres.
     ///
     /// # Errors
     /// A message naming the file and what is wrong with it.
     pub fn load(path: &Path) -> Result<Self, String> {
+        Self::load_with_unit(path, None)
+    }
+
+    /// As [`Body::load`], with `unit` metres per unit of a glTF file (the Fox is in
+    /// centimetres: `Some(0.01)`); `None` is metres. BVH takes carry their own unit.
+    ///
+    /// # Errors
+    /// A message naming the file and what is wrong with it.
+    pub fn load_with_unit(path: &Path, unit: Option<f32>) -> Result<Self, String> {
         let ext = path
             .extension()
             .map(|e| e.to_string_lossy().to_ascii_lowercase());
@@ -109,7 +133,7 @@ impl Body {
                 .map(|t| Self::Take(Box::new(t)))
                 .map_err(|e| e.to_string()),
             Some("glb" | "gltf") => {
-                Character::from_gltf(path, None).map(|c| Self::Biped(Box::new(c)))
+                Character::from_gltf(path, unit).map(|c| Self::Biped(Box::new(c)))
             }
             _ => Err(format!(
                 "{}: not a character the viewer can load (a .bvh take, or a .glb/.gltf biped)",
@@ -151,7 +175,7 @@ impl Body {
 pub enum Control {
     /// The scenario's schedule (as the evaluator runs it).
     Scripted,
-    /// The keyboard: hold W to walk, Shift to run.
+    /// The keyboard: hold W to walk, Shift to run, S backward, A and D to strafe.
     Keyboard,
 }
 
@@ -162,6 +186,21 @@ pub struct History {
     pub frames: Vec<Frame>,
     /// Metrics over `frames`, refreshed every few frames.
     pub metrics: Option<Metrics>,
+}
+
+/// The keys that drive the character under keyboard control.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Steer {
+    /// Forward (W).
+    pub forward: bool,
+    /// Backward (S).
+    pub back: bool,
+    /// Strafe left (A).
+    pub left: bool,
+    /// Strafe right (D).
+    pub right: bool,
+    /// Run (Shift).
+    pub run: bool,
 }
 
 /// The simulation state shown by the viewer.
@@ -177,6 +216,8 @@ pub struct Live {
     pub control: Control,
     /// Keyboard gait state: movement and run weights, eased toward the keys held.
     pub keys: (f32, f32),
+    /// Keyboard travel direction relative to the body, eased toward the keys held.
+    pub key_heading: Heading,
     /// Simulation rate, frames per second.
     pub fps: u32,
     walkers: [Walker; 2],
@@ -209,6 +250,7 @@ impl Live {
             config,
             control: Control::Scripted,
             keys: (0.0, 0.0),
+            key_heading: Heading::default(),
             fps: fps.max(1),
             walkers,
             histories: [History::default(), History::default()],
@@ -242,6 +284,7 @@ impl Live {
     /// Back to the first frame (keeps scene, character and configuration).
     pub fn restart(&mut self) {
         self.keys = (0.0, 0.0);
+        self.key_heading = Heading::default();
         self.reset();
         self.step();
     }
@@ -358,6 +401,7 @@ impl Live {
     fn heading_at(&self, t: f32) -> Heading {
         match self.control {
             Control::Scripted => self.scene.schedule.heading(t),
+            Control::Keyboard if self.body.has_all_directions() => self.key_heading,
             Control::Keyboard => Heading::default(),
         }
     }
@@ -459,16 +503,35 @@ impl Live {
         }
     }
 
-    /// Eases the keyboard gait toward the keys held (`walk`: W, `run`: Shift) over `dt`.
-    pub fn steer(&mut self, walk: bool, run: bool, dt: f32) {
+    /// Eases the keyboard gait toward the keys held over `dt`: W forward, S backward, A and D
+    /// strafing left and right (diagonals combine them), Shift to run. The character always
+    /// travels along the path; the keys turn the body (at up to 3 rad/s), so the clips of that
+    /// direction carry it there.
+    pub fn steer(&mut self, keys: Steer, dt: f32) {
+        use core::f32::consts::{PI, TAU};
         let toward = |v: f32, on: bool, rate: f32| {
             let target = if on { 1.0 } else { 0.0 };
             v + (target - v).clamp(-rate * dt, rate * dt)
         };
-        self.keys = (
-            toward(self.keys.0, walk, 2.0),
-            toward(self.keys.1, run, 2.5),
+        let (fwd, left) = (
+            f32::from(u8::from(keys.forward)) - f32::from(u8::from(keys.back)),
+            f32::from(u8::from(keys.left)) - f32::from(u8::from(keys.right)),
         );
+        let moving = fwd != 0.0 || left != 0.0;
+        self.keys = (
+            toward(self.keys.0, moving, 2.0),
+            toward(self.keys.1, moving && keys.run, 2.5),
+        );
+        let h = &mut self.key_heading;
+        // Keep the last direction while stopping, so the body does not swing round.
+        let target = if moving { left.atan2(fwd) } else { h.angle };
+        let gap = (target - h.angle + PI).rem_euclid(TAU) - PI;
+        let rate = 3.0;
+        let turn = gap.clamp(-rate * dt, rate * dt);
+        h.angle = (h.angle + turn + PI).rem_euclid(TAU) - PI;
+        h.yaw = 0.0 - h.angle;
+        h.yaw_rate = if dt > 0.0 { -turn / dt } else { 0.0 };
+        h.hips_back = 0.0;
     }
 
     /// The evaluator's metrics over a side's frames so far.

@@ -20,7 +20,9 @@ With no options: a window on the generated stairs (15 cm risers) with the genera
 OPTIONS:
     --scenario NAME     one of the evaluator's scenarios (predict-eval --list) [stairs_up_15cm]
     --terrain FILE      a glTF terrain (.glb/.gltf) instead, walked
-    --character FILE    a BVH take or a glTF biped (.glb/.gltf) instead of the generated biped
+    --character FILE    a BVH take or a glTF biped or quadruped (.glb/.gltf) instead of the
+                        generated biped
+    --unit M            metres per unit of the --character glTF (the Fox: 0.01) [1]
     --mode MODE         predictive, reactive, or both (the other one ghosted) [predictive]
     --no-debug          hide the prediction steps and reactive traces
     --no-mesh           draw the character as bones only (no skinned mesh)
@@ -39,6 +41,7 @@ struct Args {
     scenario: String,
     terrain: Option<PathBuf>,
     character: Option<PathBuf>,
+    unit: Option<f32>,
     mode: String,
     debug: bool,
     mesh: bool,
@@ -57,6 +60,7 @@ fn parse() -> Result<Option<Args>, String> {
         scenario: "stairs_up_15cm".into(),
         terrain: None,
         character: None,
+        unit: None,
         mode: "predictive".into(),
         debug: true,
         mesh: true,
@@ -81,6 +85,13 @@ fn parse() -> Result<Option<Args>, String> {
             "--scenario" => a.scenario = value("--scenario")?,
             "--terrain" => a.terrain = Some(value("--terrain")?.into()),
             "--character" => a.character = Some(value("--character")?.into()),
+            "--unit" => {
+                let u: f32 = number("--unit", value("--unit")?)?;
+                if !(u.is_finite() && u > 0.0) {
+                    return Err(format!("--unit: {u} is not a positive length"));
+                }
+                a.unit = Some(u);
+            }
             "--mode" => a.mode = value("--mode")?,
             "--no-debug" => a.debug = false,
             "--no-mesh" => a.mesh = false,
@@ -156,7 +167,7 @@ fn main() -> ExitCode {
     };
     let generated = || Body::generated();
     let body = match &args.character {
-        Some(path) => match Body::load(path) {
+        Some(path) => match Body::load_with_unit(path, args.unit) {
             Ok(b) => b,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -178,10 +189,15 @@ fn main() -> ExitCode {
         debug: args.debug,
         mesh: args.mesh,
     };
-    // The skinned mesh: the generated biped's (embedded), or the glTF character's own.
+    // The skinned mesh: the generated biped's (embedded), or a glTF biped's own in metres (a
+    // quadruped, or a file in other units, is drawn as bones).
     let mesh = match &args.character {
         None => Some(viewer::skin::SkinnedMesh::generated()),
-        Some(p) if matches!(&body, Body::Biped(_)) => Some(viewer::skin::SkinnedMesh::load(p)),
+        Some(p)
+            if matches!(&body, Body::Biped(c) if c.foot_count() == 2) && args.unit.is_none() =>
+        {
+            Some(viewer::skin::SkinnedMesh::load(p))
+        }
         Some(_) => None,
     };
     let mut live = Live::new(scene, body, config, args.fps);

@@ -18,6 +18,7 @@ fn help_lists_the_options() {
         "--character",
         "--scenario",
         "--mode",
+        "--unit",
     ] {
         assert!(text.contains(flag), "{flag} missing from --help");
     }
@@ -31,6 +32,9 @@ fn unknown_options_and_bad_values_exit_2() {
     let out = viewer().args(["--mode", "telepathic"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("telepathic"));
+    let out = viewer().args(["--unit", "-1"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--unit"));
 }
 
 #[test]

@@ -188,3 +188,45 @@ fn the_skinned_mesh_follows_the_solved_legs() {
     let e = viewer::skin::SkinnedMesh::load("/nonexistent/hero.glb".as_ref()).unwrap_err();
     assert!(e.contains("/nonexistent/hero.glb"), "{e}");
 }
+
+#[test]
+fn the_keyboard_strafes_along_the_path() {
+    use predict_core::glam::{Quat, Vec3};
+    use viewer::live::{Control, Steer};
+    let mut l = live("stairs_up_15cm");
+    l.control = Control::Keyboard;
+    let left = Steer {
+        left: true,
+        ..Steer::default()
+    };
+    for _ in 0..240 {
+        l.steer(left, 1.0 / 60.0);
+        l.step();
+    }
+    assert!(l.error.is_none(), "{:?}", l.error);
+    // The body has turned to face across the path (its right toward the stairs) and strafes
+    // left along it.
+    let frame = *l.frame(PREDICTIVE);
+    let facing = frame.rotation * Vec3::Z;
+    assert!(
+        frame
+            .rotation
+            .angle_between(Quat::from_rotation_y(-core::f32::consts::FRAC_PI_2))
+            < 1e-3,
+        "facing {facing}"
+    );
+    assert!(
+        frame.root.z > 1.5 && frame.root.x.abs() < 1e-3,
+        "{}",
+        frame.root
+    );
+    let m = l.measure(PREDICTIVE);
+    assert_eq!(m.swing_collision_frames, 0, "{m:?}");
+    // Letting go stops without swinging round.
+    for _ in 0..120 {
+        l.steer(Steer::default(), 1.0 / 60.0);
+        l.step();
+    }
+    assert!(l.key_heading.angle > 1.5, "{:?}", l.key_heading);
+    assert_eq!(l.keys.0, 0.0);
+}
