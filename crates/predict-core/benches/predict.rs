@@ -87,11 +87,63 @@ fn heightfield(n: usize) -> TriangleTerrain {
     TriangleTerrain::new(v, t).unwrap()
 }
 
-/// One character walking along +Z from `start`, `offset` seconds into its cycle.
+/// Stairs up from z = 2 m: 15 cm risers, 28 cm treads, 6 m wide; the game-level case of big
+/// flat faces (the heightfield is the worst case: every face sloped, small triangles).
+fn stairs_height(_x: f32, z: f32) -> f32 {
+    if z < 2.0 {
+        0.0
+    } else {
+        (((z - 2.0) / 0.28).floor() + 1.0).min(30.0) * 0.15
+    }
+}
+
+fn stairs() -> TriangleTerrain {
+    let (x0, x1) = (-3.0, 3.0);
+    let mut v = Vec::new();
+    let mut t = Vec::new();
+    let mut quad = |a: Vec3, b: Vec3, c: Vec3, d: Vec3| {
+        let i = v.len() as u32;
+        v.extend([a, b, c, d]);
+        t.push([i, i + 1, i + 2]);
+        t.push([i, i + 2, i + 3]);
+    };
+    let mut z = -2.0f32;
+    let mut h = 0.0f32;
+    for k in 0..=30 {
+        let next = 2.0 + 0.28 * k as f32;
+        quad(
+            Vec3::new(x0, h, z),
+            Vec3::new(x0, h, next),
+            Vec3::new(x1, h, next),
+            Vec3::new(x1, h, z),
+        );
+        let up = h + 0.15;
+        quad(
+            Vec3::new(x0, h, next),
+            Vec3::new(x0, up, next),
+            Vec3::new(x1, up, next),
+            Vec3::new(x1, h, next),
+        );
+        z = next;
+        h = up;
+    }
+    quad(
+        Vec3::new(x0, h, z),
+        Vec3::new(x0, h, z + 4.0),
+        Vec3::new(x1, h, z + 4.0),
+        Vec3::new(x1, h, z),
+    );
+    TriangleTerrain::new(v, t).unwrap()
+}
+
+/// One character walking along +Z from `start`, `offset` seconds into its cycle, its root on
+/// `ground`.
+#[derive(Clone)]
 struct Walker {
     ik: FootIk,
     start: Vec3,
     offset: f32,
+    ground: fn(f32, f32) -> f32,
 }
 
 fn frame_input<'a>(
@@ -142,10 +194,47 @@ fn step(
     let times = [clip_t];
     let legs = pose(clip, clip_t);
     let mut root = w.start + Vec3::Z * (SPEED * t);
-    root.y = height(root.x, root.z);
+    root.y = (w.ground)(root.x, root.z);
     let clips = [clip];
     let input = frame_input(&clips, &times, &legs, root, dt);
     black_box(w.ik.update(&input, terrain, config).unwrap());
+}
+
+/// A walker from `start` on `ground`, stepped to the frame before the left foot's second
+/// lift-off (t = 1.1 s), and the time of that lift-off.
+fn before_lift(
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    start: Vec3,
+    ground: fn(f32, f32) -> f32,
+    dt: f32,
+) -> (Walker, f32) {
+    let mut w = Walker {
+        ik: FootIk::new(2),
+        start,
+        offset: 0.0,
+        ground,
+    };
+    let lift_frame = (CYCLE / dt).ceil() as usize;
+    for k in 0..lift_frame {
+        step(
+            &mut w,
+            clip,
+            terrain,
+            config,
+            k as f32 * dt,
+            if k == 0 { 0.0 } else { dt },
+        );
+    }
+    let t_lift = lift_frame as f32 * dt;
+    let mut probe = w.clone();
+    step(&mut probe, clip, terrain, config, t_lift, dt);
+    assert!(
+        probe.ik.prediction_queries() > w.ik.prediction_queries(),
+        "the benchmarked frame must be a lift-off"
+    );
+    (w, t_lift)
 }
 
 fn benches(c: &mut Criterion) {
@@ -154,34 +243,16 @@ fn benches(c: &mut Criterion) {
     let dt = 1.0 / 60.0;
     let terrain = heightfield(257);
 
-    // A walker stepped to the frame before the left foot's second lift-off (t = 1.1 s).
-    let mut w = Walker {
-        ik: FootIk::new(2),
-        start: Vec3::new(12.0, 0.0, 4.0),
-        offset: 0.0,
-    };
-    let lift_frame = (CYCLE / dt).ceil() as usize;
-    for k in 0..lift_frame {
-        step(
-            &mut w,
-            &clip,
-            &terrain,
-            &config,
-            k as f32 * dt,
-            if k == 0 { 0.0 } else { dt },
-        );
-    }
-    let lifts_before = w.ik.prediction_queries();
-    let t_lift = lift_frame as f32 * dt;
-    let mut probe = Walker {
-        ik: w.ik.clone(),
-        ..w
-    };
-    step(&mut probe, &clip, &terrain, &config, t_lift, dt);
-    assert!(
-        probe.ik.prediction_queries() > lifts_before,
-        "the benchmarked frame must be a lift-off"
+    let (w, t_lift) = before_lift(
+        &clip,
+        &terrain,
+        &config,
+        Vec3::new(12.0, 0.0, 4.0),
+        height,
+        dt,
     );
+    let mut probe = w.clone();
+    step(&mut probe, &clip, &terrain, &config, t_lift, dt);
     if let Some(q) = probe.ik.output().debug[0].profile.query {
         eprintln!(
             "lift event: a profile of {} boxes over {:.2} m; FootIk is {} bytes ({} of them the output and debug record)",
@@ -191,6 +262,15 @@ fn benches(c: &mut Criterion) {
             core::mem::size_of::<predict_core::predict::FrameOutput>()
         );
     }
+    let stair_terrain = stairs();
+    let (on_stairs, t_stairs) = before_lift(
+        &clip,
+        &stair_terrain,
+        &config,
+        Vec3::new(0.1, 0.0, 0.0),
+        stairs_height,
+        dt,
+    );
 
     let mut g = c.benchmark_group("predict");
     g.bench_function("lift_event", |b| {
@@ -200,6 +280,14 @@ fn benches(c: &mut Criterion) {
                 ..w
             },
             |mut x| step(&mut x, &clip, &terrain, &config, t_lift, dt),
+            BatchSize::SmallInput,
+        )
+    });
+    // The lift-off onto the first treads of a staircase (big level faces).
+    g.bench_function("lift_event_stairs", |b| {
+        b.iter_batched(
+            || on_stairs.clone(),
+            |mut x| step(&mut x, &clip, &stair_terrain, &config, t_stairs, dt),
             BatchSize::SmallInput,
         )
     });
@@ -259,6 +347,7 @@ fn benches(c: &mut Criterion) {
                 ik: FootIk::new(2),
                 start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
                 offset: (i as f32 * 0.377) % CYCLE,
+                ground: height,
             }
         })
         .collect();

@@ -42,6 +42,7 @@ impl Terrain for BruteForceTerrain {
             &mut limit,
             &mut best,
         );
+        let best = q.complete(&self.mesh, best);
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
 

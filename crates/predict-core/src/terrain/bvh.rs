@@ -426,6 +426,7 @@ impl Terrain for TriangleTerrain {
             |n, limit| q.enter(n.min, n.max, limit),
             |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
         );
+        let best = q.complete(&self.mesh, best);
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
 
@@ -567,7 +568,10 @@ impl Terrain for TriangleTerrain {
                         // reach, before moving the triangle into its frame (conservative: the
                         // narrow phase tests the same bounds exactly).
                         let (blo, bhi) = (lo - offsets[b], hi - offsets[b]);
-                        if bhi.y < -half.y - limits[b] - 1e-4
+                        // With a hit kept, only a strictly higher contact replaces it: a
+                        // triangle reaching no higher (a riser under its tread) cannot.
+                        if (best[b].is_some() && bhi.y <= -half.y - limits[b])
+                            || bhi.y < -half.y - limits[b] - 1e-4
                             || blo.x > half.x + 1e-4
                             || bhi.x < -half.x - 1e-4
                             || blo.z > half.z + 1e-4
@@ -576,11 +580,15 @@ impl Terrain for TriangleTerrain {
                             continue;
                         }
                         let t = super::narrow::offset(&local, offsets[b]);
-                        if let Some(h) = super::narrow::sweep_down_local(&t, half, limits[b])
-                            && best[b].is_none_or(|(old, _)| h.toi < old.toi)
+                        if let Some((toi, inside)) =
+                            super::narrow::sweep_down_toi(&t, half, limits[b])
+                            && best[b].is_none_or(|(old, _)| toi < old.toi)
                         {
-                            limits[b] = h.toi;
-                            best[b] = Some((h, tri as u32));
+                            limits[b] = toi;
+                            best[b] = Some((
+                                super::narrow::LocalHit::pending(toi, inside, half.y),
+                                tri as u32,
+                            ));
                             changed = true;
                         }
                     }
@@ -609,7 +617,22 @@ impl Terrain for TriangleTerrain {
             }
         }
         for i in 0..n {
-            if let Some((mut h, tri)) = best[i] {
+            if let Some((pending, tri)) = best[i] {
+                // The contact of the hit kept: the full narrow phase, bounded by its time.
+                let local = super::narrow::to_box_frame(
+                    &super::narrow::offset(&self.mesh.triangle(tri as usize), origin),
+                    ax,
+                    az,
+                );
+                let t = super::narrow::offset(&local, offsets[i]);
+                let mut h =
+                    super::narrow::sweep_down_local(&t, half, pending.toi).map_or(pending, |f| {
+                        super::narrow::LocalHit {
+                            toi: pending.toi,
+                            start_inside: pending.start_inside,
+                            ..f
+                        }
+                    });
                 let c = query.sweep(i).center;
                 h.point = super::narrow::from_box_frame(h.point, ax, az);
                 out[i] = Some(SweepHit::from_local(&h, c, tri));

@@ -132,6 +132,27 @@ impl PreparedSweep {
         limit: &mut f32,
         best: &mut Option<(LocalHit, u32)>,
     ) {
+        if self.vertical {
+            // Times of impact only; `complete` works out the contact of the one kept.
+            let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
+            for tri in triangles {
+                let t = narrow::offset(&mesh.triangle(tri), self.origin);
+                let top = t[0].y.max(t[1].y).max(t[2].y);
+                // Out of reach; or, with a hit kept, reaching no higher than it (only a strictly
+                // nearer hit replaces it).
+                if top < -self.half.y - *limit || (best.is_some() && top <= -self.half.y - *limit) {
+                    continue;
+                }
+                if let Some((toi, inside)) =
+                    narrow::sweep_down_toi(&narrow::to_box_frame(&t, ax, az), self.half, *limit)
+                    && best.is_none_or(|(b, _)| toi < b.toi)
+                {
+                    *limit = toi;
+                    *best = Some((LocalHit::pending(toi, inside, self.half.y), tri as u32));
+                }
+            }
+            return;
+        }
         for tri in triangles {
             if let Some(h) = self.test(&mesh.triangle(tri), *limit)
                 && best.is_none_or(|(b, _)| h.toi < b.toi)
@@ -140,6 +161,28 @@ impl PreparedSweep {
                 *best = Some((h, tri as u32));
             }
         }
+    }
+
+    /// The hit [`nearest_in`](Self::nearest_in) kept, with its contact point and normal.
+    #[inline]
+    pub(crate) fn complete(
+        &self,
+        mesh: &Mesh,
+        best: Option<(LocalHit, u32)>,
+    ) -> Option<(LocalHit, u32)> {
+        let (h, tri) = best?;
+        if !self.vertical {
+            return Some((h, tri));
+        }
+        // The full test again, bounded by the time found: the same hit, with its contact.
+        let full = self
+            .test(&mesh.triangle(tri as usize), h.toi)
+            .map_or(h, |f| LocalHit {
+                toi: h.toi,
+                start_inside: h.start_inside,
+                ..f
+            });
+        Some((full, tri))
     }
 
     /// The narrow phase against one triangle (world-space corners).

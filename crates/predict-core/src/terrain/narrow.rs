@@ -20,6 +20,21 @@ pub(crate) struct LocalHit {
     pub(crate) back_face: bool,
 }
 
+impl LocalHit {
+    /// A vertical sweep's hit known by its time alone (its contact is worked out once it is the
+    /// one kept): until then, touching under the centre of the footprint of a box `half` tall.
+    #[inline]
+    pub(crate) fn pending(toi: f32, start_inside: bool, half_height: f32) -> Self {
+        Self {
+            toi,
+            point: Vec3::new(0.0, -half_height - toi, 0.0),
+            normal: Vec3::Y,
+            start_inside,
+            back_face: false,
+        }
+    }
+}
+
 /// Most vertices a triangle clipped by six planes can have.
 const MAX_POLY: usize = 9;
 
@@ -125,19 +140,7 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
             };
             (hi.y, lo.y, t[k])
         } else {
-            let mut poly = Poly::tri(t);
-            if hi.x > half.x {
-                poly.clip_by(|p| p.x - half.x);
-            }
-            if lo.x < -half.x {
-                poly.clip_by(|p| -half.x - p.x);
-            }
-            if hi.z > half.z {
-                poly.clip_by(|p| p.z - half.z);
-            }
-            if lo.z < -half.z {
-                poly.clip_by(|p| -half.z - p.z);
-            }
+            let poly = clip_to_footprint(t, half, lo, hi);
             if poly.n == 0 {
                 return None;
             }
@@ -185,6 +188,99 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
         start_inside: false,
         back_face,
     })
+}
+
+/// The time of impact alone of [`sweep_down_local`], and whether the box starts touching: the
+/// search's test (the contact of the one hit kept is worked out by [`sweep_down_local`] after).
+/// The same bounds, clipping and comparisons, so the same answer; a level triangle (a floor, a
+/// tread) needs no clipping, only an overlap test.
+#[inline]
+pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(f32, bool)> {
+    let bottom = -half.y;
+    let top = half.y;
+    let lo = t[0].min(t[1]).min(t[2]);
+    let hi = t[0].max(t[1]).max(t[2]);
+    if lo.x > half.x
+        || hi.x < -half.x
+        || lo.z > half.z
+        || hi.z < -half.z
+        || hi.y < bottom - max_distance
+    {
+        return None;
+    }
+    let (top_y, low_y) = if lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z {
+        (hi.y, lo.y)
+    } else if lo.y == hi.y {
+        // Level: over the footprint wherever it overlaps, at one height.
+        if !footprint_overlaps(t, half.x, half.z) {
+            return None;
+        }
+        (hi.y, lo.y)
+    } else {
+        let poly = clip_to_footprint(t, half, lo, hi);
+        if poly.n == 0 {
+            return None;
+        }
+        let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
+        for p in &poly.v[..poly.n] {
+            h = h.max(p.y);
+            l = l.min(p.y);
+        }
+        if h < bottom - max_distance {
+            return None;
+        }
+        (h, l)
+    };
+    if low_y > top {
+        return None;
+    }
+    if top_y >= bottom {
+        return Some((0.0, true));
+    }
+    let toi = bottom - top_y;
+    (toi <= max_distance).then_some((toi, false))
+}
+
+/// Whether the triangle's footprint (`x`, `z`) meets the rectangle `|x| <= hx`, `|z| <= hz`,
+/// given that their bounds overlap: separating axes along the triangle's edge normals.
+#[inline]
+fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
+    for i in 0..3 {
+        let a = t[i];
+        let b = t[if i == 2 { 0 } else { i + 1 }];
+        let c = t[if i == 0 { 2 } else { i - 1 }];
+        // Normal of edge a→b in (x, z), pointing away from the third corner.
+        let (mut nx, mut nz) = (b.z - a.z, a.x - b.x);
+        if nx * (c.x - a.x) + nz * (c.z - a.z) > 0.0 {
+            nx = -nx;
+            nz = -nz;
+        }
+        let edge = nx * a.x + nz * a.z;
+        let reach = hx * nx.abs() + hz * nz.abs();
+        if -reach > edge {
+            return false; // the whole rectangle lies beyond this edge
+        }
+    }
+    true
+}
+
+/// The triangle clipped to the footprint's four side planes (`lo`, `hi`: its bounds).
+#[inline]
+fn clip_to_footprint(t: &Tri, half: Vec3, lo: Vec3, hi: Vec3) -> Poly {
+    let mut poly = Poly::tri(t);
+    if hi.x > half.x {
+        poly.clip_by(|p| p.x - half.x);
+    }
+    if lo.x < -half.x {
+        poly.clip_by(|p| -half.x - p.x);
+    }
+    if hi.z > half.z {
+        poly.clip_by(|p| p.z - half.z);
+    }
+    if lo.z < -half.z {
+        poly.clip_by(|p| -half.z - p.z);
+    }
+    poly
 }
 
 /// A triangle in a yaw-rotated box's frame: `(p·axis_x, p.y, p·axis_z)` for each corner.
@@ -357,6 +453,54 @@ mod tests {
             Vec3::new(-5.0, y, 5.0),
             Vec3::new(5.0, y, -5.0),
         ]
+    }
+
+    #[test]
+    fn the_search_test_agrees_with_the_full_narrow_phase() {
+        // Random triangles near a foot box, a third of them level (floors, treads) and some
+        // vertical (risers): the time-only test must give exactly the full test's answer.
+        let mut x = 0x9e37_79b9u32;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            (x as f32 / u32::MAX as f32) * 2.0 - 1.0
+        };
+        let half = Vec3::new(0.06, 0.05, 0.13);
+        let (mut hits, mut level_hits) = (0, 0);
+        for k in 0..20_000 {
+            let mut t: Tri = [0; 3].map(|_| Vec3::new(next() * 0.4, next() * 0.3, next() * 0.5));
+            match k % 3 {
+                0 => {
+                    let y = t[0].y.min(0.2) - 0.1;
+                    t.iter_mut().for_each(|p| p.y = y);
+                }
+                1 if k % 6 == 1 => {
+                    // Vertical: all three corners on one plane x = c.
+                    let c = next() * 0.1;
+                    t.iter_mut().for_each(|p| p.x = c);
+                }
+                _ => {}
+            }
+            let reach = 0.3 + next().abs();
+            let fast = sweep_down_toi(&t, half, reach);
+            let full = sweep_down_local(&t, half, reach);
+            assert_eq!(
+                fast,
+                full.map(|h| (h.toi, h.start_inside)),
+                "triangle {t:?}"
+            );
+            if fast.is_some() {
+                hits += 1;
+                if k % 3 == 0 {
+                    level_hits += 1;
+                }
+            }
+        }
+        assert!(
+            hits > 2000 && level_hits > 500,
+            "{hits} hits, {level_hits} level"
+        );
     }
 
     fn sweep_down_tri(t: &Tri, ax: Vec3, az: Vec3, half: Vec3, d: f32) -> Option<LocalHit> {
