@@ -107,6 +107,26 @@ pub(crate) fn face_normal(t: &Tri) -> Vec3 {
     (t[1] - t[0]).cross(t[2] - t[0])
 }
 
+/// The triangle's bounds, or `None` when they miss the footprint (`|x| <= half.x`,
+/// `|z| <= half.z`) or lie wholly below the sweep's reach.
+#[inline]
+fn footprint_bounds(t: &Tri, half: Vec3, max_distance: f32) -> Option<(Vec3, Vec3)> {
+    let lo = t[0].min(t[1]).min(t[2]);
+    let hi = t[0].max(t[1]).max(t[2]);
+    let missed = lo.x > half.x
+        || hi.x < -half.x
+        || lo.z > half.z
+        || hi.z < -half.z
+        || hi.y < -half.y - max_distance;
+    (!missed).then_some((lo, hi))
+}
+
+/// Whether bounds `lo..hi` lie wholly over the footprint.
+#[inline]
+fn over_footprint(lo: Vec3, hi: Vec3, half: Vec3) -> bool {
+    lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z
+}
+
 /// Vertical sweep of a yaw-rotated box straight down (−Y), exact by clipping.
 ///
 /// `t` holds the triangle in the box's own frame: `x` and `z` along the box's horizontal axes,
@@ -117,53 +137,42 @@ pub(crate) fn face_normal(t: &Tri) -> Vec3 {
 pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option<LocalHit> {
     let bottom = -half.y;
     let top = half.y;
-    let lo = t[0].min(t[1]).min(t[2]);
-    let hi = t[0].max(t[1]).max(t[2]);
-    // Rejects on the footprint's own axes, and on height against the sweep's reach.
-    if lo.x > half.x
-        || hi.x < -half.x
-        || lo.z > half.z
-        || hi.z < -half.z
-        || hi.y < bottom - max_distance
-    {
-        return None;
-    }
-    let (top_y, low_y, point) =
-        if lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z {
-            // The whole triangle lies over the footprint: no clipping.
-            let k = if t[0].y >= t[1].y && t[0].y >= t[2].y {
-                0
-            } else if t[1].y >= t[2].y {
-                1
-            } else {
-                2
-            };
-            (hi.y, lo.y, t[k])
+    let (lo, hi) = footprint_bounds(t, half, max_distance)?;
+    let (top_y, low_y, point) = if over_footprint(lo, hi, half) {
+        // The whole triangle lies over the footprint: no clipping.
+        let k = if t[0].y >= t[1].y && t[0].y >= t[2].y {
+            0
+        } else if t[1].y >= t[2].y {
+            1
         } else {
-            let poly = clip_to_footprint(t, half, lo, hi);
-            if poly.n == 0 {
-                return None;
-            }
-            let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
-            for p in &poly.v[..poly.n] {
-                h = h.max(p.y);
-                l = l.min(p.y);
-            }
-            // Out of reach, or wholly above the box: no hit, and no contact to work out.
-            if h < bottom - max_distance || l > top {
-                return None;
-            }
-            // Contact: the mean of the clipped vertices at the highest height (a face, an edge or a point).
-            let eps = 1e-6 * (1.0 + h.abs());
-            let (mut sum, mut count) = (Vec3::ZERO, 0.0);
-            for p in &poly.v[..poly.n] {
-                if p.y >= h - eps {
-                    sum += *p;
-                    count += 1.0;
-                }
-            }
-            (h, l, sum / count)
+            2
         };
+        (hi.y, lo.y, t[k])
+    } else {
+        let poly = clip_to_footprint(t, half, lo, hi);
+        if poly.n == 0 {
+            return None;
+        }
+        let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
+        for p in &poly.v[..poly.n] {
+            h = h.max(p.y);
+            l = l.min(p.y);
+        }
+        // Out of reach, or wholly above the box: no hit, and no contact to work out.
+        if h < bottom - max_distance || l > top {
+            return None;
+        }
+        // Contact: the mean of the clipped vertices at the highest height (a face, an edge or a point).
+        let eps = 1e-6 * (1.0 + h.abs());
+        let (mut sum, mut count) = (Vec3::ZERO, 0.0);
+        for p in &poly.v[..poly.n] {
+            if p.y >= h - eps {
+                sum += *p;
+                count += 1.0;
+            }
+        }
+        (h, l, sum / count)
+    };
     if low_y > top {
         return None; // wholly above the box: a downward sweep moves away from it
     }
@@ -198,17 +207,8 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
 pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(f32, bool)> {
     let bottom = -half.y;
     let top = half.y;
-    let lo = t[0].min(t[1]).min(t[2]);
-    let hi = t[0].max(t[1]).max(t[2]);
-    if lo.x > half.x
-        || hi.x < -half.x
-        || lo.z > half.z
-        || hi.z < -half.z
-        || hi.y < bottom - max_distance
-    {
-        return None;
-    }
-    let (top_y, low_y) = if lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z {
+    let (lo, hi) = footprint_bounds(t, half, max_distance)?;
+    let (top_y, low_y) = if over_footprint(lo, hi, half) {
         (hi.y, lo.y)
     } else if lo.y == hi.y {
         // Level: over the footprint wherever it overlaps, at one height.
