@@ -149,15 +149,7 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
         };
         (hi.y, lo.y, t[k])
     } else {
-        let poly = clip_to_footprint(t, half, lo, hi);
-        if poly.n == 0 {
-            return None;
-        }
-        let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
-        for p in &poly.v[..poly.n] {
-            h = h.max(p.y);
-            l = l.min(p.y);
-        }
+        let (poly, h, l) = clipped_heights(t, half, lo, hi)?;
         // Out of reach, or wholly above the box: no hit, and no contact to work out.
         if h < bottom - max_distance || l > top {
             return None;
@@ -217,15 +209,7 @@ pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(
         }
         (hi.y, lo.y)
     } else {
-        let poly = clip_to_footprint(t, half, lo, hi);
-        if poly.n == 0 {
-            return None;
-        }
-        let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
-        for p in &poly.v[..poly.n] {
-            h = h.max(p.y);
-            l = l.min(p.y);
-        }
+        let (_, h, l) = clipped_heights(t, half, lo, hi)?;
         if h < bottom - max_distance {
             return None;
         }
@@ -262,6 +246,22 @@ fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
         }
     }
     true
+}
+
+/// The triangle clipped to the footprint, with the highest and lowest heights of what is left;
+/// `None` when nothing is.
+#[inline]
+fn clipped_heights(t: &Tri, half: Vec3, lo: Vec3, hi: Vec3) -> Option<(Poly, f32, f32)> {
+    let poly = clip_to_footprint(t, half, lo, hi);
+    if poly.n == 0 {
+        return None;
+    }
+    let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
+    for p in &poly.v[..poly.n] {
+        h = h.max(p.y);
+        l = l.min(p.y);
+    }
+    Some((poly, h, l))
 }
 
 /// The triangle clipped to the footprint's four side planes (`lo`, `hi`: its bounds).
