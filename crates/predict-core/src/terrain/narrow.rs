@@ -149,21 +149,39 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
         };
         (hi.y, lo.y, t[k])
     } else {
-        let (poly, h, l) = clipped_heights(t, half, lo, hi)?;
+        // The same heights as the search's test, so that both agree exactly.
+        let (h, l) = footprint_height_range(t, half.x, half.z)?;
         // Out of reach, or wholly above the box: no hit, and no contact to work out.
         if h < bottom - max_distance || l > top {
             return None;
         }
-        // Contact: the mean of the clipped vertices at the highest height (a face, an edge or a point).
-        let eps = 1e-6 * (1.0 + h.abs());
+        // Contact: the mean of the clipped vertices at the highest height (a face, an edge or
+        // a point), measured on the clipped polygon itself.
+        let poly = clip_to_footprint(t, half, lo, hi);
+        let ph = poly.v[..poly.n]
+            .iter()
+            .fold(f32::NEG_INFINITY, |m, p| m.max(p.y));
+        let eps = 1e-6 * (1.0 + ph.abs());
         let (mut sum, mut count) = (Vec3::ZERO, 0.0);
         for p in &poly.v[..poly.n] {
-            if p.y >= h - eps {
+            if p.y >= ph - eps {
                 sum += *p;
                 count += 1.0;
             }
         }
-        (h, l, sum / count)
+        let point = if count > 0.0 {
+            sum / count
+        } else {
+            // Clipping lost a sliver the exact heights kept: the highest corner stands in.
+            t[if t[0].y >= t[1].y && t[0].y >= t[2].y {
+                0
+            } else if t[1].y >= t[2].y {
+                1
+            } else {
+                2
+            }]
+        };
+        (h, l, point)
     };
     if low_y > top {
         return None; // wholly above the box: a downward sweep moves away from it
@@ -209,7 +227,7 @@ pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(
         }
         (hi.y, lo.y)
     } else {
-        let (_, h, l) = clipped_heights(t, half, lo, hi)?;
+        let (h, l) = footprint_height_range(t, half.x, half.z)?;
         if h < bottom - max_distance {
             return None;
         }
@@ -248,20 +266,64 @@ fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
     true
 }
 
-/// The triangle clipped to the footprint, with the highest and lowest heights of what is left;
-/// `None` when nothing is.
+/// The highest and lowest heights of the part of the triangle over the rectangle
+/// `|x| <= hx`, `|z| <= hz`, or `None` when no part is: exact, without building the clipped
+/// polygon. A plane's extremes over the convex overlap lie at its corners, which are the ends
+/// of the triangle's edges clipped to the rectangle (its own corners inside, edge crossings)
+/// and the rectangle's corners inside the triangle.
 #[inline]
-fn clipped_heights(t: &Tri, half: Vec3, lo: Vec3, hi: Vec3) -> Option<(Poly, f32, f32)> {
-    let poly = clip_to_footprint(t, half, lo, hi);
-    if poly.n == 0 {
-        return None;
-    }
+fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
     let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
-    for p in &poly.v[..poly.n] {
-        h = h.max(p.y);
-        l = l.min(p.y);
+    for i in 0..3 {
+        let a = t[i];
+        let b = t[if i == 2 { 0 } else { i + 1 }];
+        let d = b - a;
+        // Liang–Barsky: the part `a + d·s`, `s0 <= s <= s1`, inside both slabs.
+        let (mut s0, mut s1) = (0.0f32, 1.0f32);
+        for (p, dp, e) in [(a.x, d.x, hx), (a.z, d.z, hz)] {
+            if dp != 0.0 {
+                let inv = 1.0 / dp;
+                let (u, v) = ((-e - p) * inv, (e - p) * inv);
+                s0 = s0.max(u.min(v));
+                s1 = s1.min(u.max(v));
+            } else if p.abs() > e {
+                s1 = -1.0;
+            }
+        }
+        if s0 <= s1 {
+            let y0 = if s0 == 0.0 { a.y } else { a.y + d.y * s0 };
+            let y1 = if s1 == 1.0 { b.y } else { a.y + d.y * s1 };
+            h = h.max(y0.max(y1));
+            l = l.min(y0.min(y1));
+        }
     }
-    Some((poly, h, l))
+    // The rectangle's corners inside the triangle's footprint, at the triangle's plane (none
+    // for a vertical triangle, whose footprint is a segment its edges already cover).
+    let n = face_normal(t);
+    if n.y != 0.0 {
+        let (ymin, ymax) = (
+            t[0].y.min(t[1].y).min(t[2].y),
+            t[0].y.max(t[1].y).max(t[2].y),
+        );
+        let s = n.y.signum();
+        for (cx, cz) in [(-hx, -hz), (hx, -hz), (hx, hz), (-hx, hz)] {
+            let mut inside = true;
+            for i in 0..3 {
+                let a = t[i];
+                let b = t[if i == 2 { 0 } else { i + 1 }];
+                // (b − a) × (c − a), its y: the side of edge a→b that c lies on.
+                let e = (b.z - a.z) * (cx - a.x) - (b.x - a.x) * (cz - a.z);
+                inside &= e * s >= 0.0;
+            }
+            if inside {
+                let y = t[0].y - (n.x * (cx - t[0].x) + n.z * (cz - t[0].z)) / n.y;
+                let y = y.clamp(ymin, ymax);
+                h = h.max(y);
+                l = l.min(y);
+            }
+        }
+    }
+    (h >= l).then_some((h, l))
 }
 
 /// The triangle clipped to the footprint's four side planes (`lo`, `hi`: its bounds).
@@ -500,6 +562,70 @@ mod tests {
         assert!(
             hits > 2000 && level_hits > 500,
             "{hits} hits, {level_hits} level"
+        );
+    }
+
+    #[test]
+    fn footprint_heights_match_the_clipped_polygon() {
+        // The exact heights without a polygon against Sutherland–Hodgman clipping, on random
+        // triangles around the footprint (some vertical, some covering it whole).
+        let mut x = 0x2545_f491u32;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            (x as f32 / u32::MAX as f32) * 2.0 - 1.0
+        };
+        let half = Vec3::new(0.06, 0.05, 0.13);
+        let (mut both, mut covering) = (0, 0);
+        for k in 0..50_000 {
+            let scale = if k % 10 == 0 { 2.0 } else { 0.3 };
+            let mut t: Tri =
+                [0; 3].map(|_| Vec3::new(next() * scale, next() * 0.3, next() * scale * 1.5));
+            if k % 7 == 0 {
+                let c = next() * 0.1;
+                t.iter_mut().for_each(|p| p.x = c);
+            }
+            let lo = t[0].min(t[1]).min(t[2]);
+            let hi = t[0].max(t[1]).max(t[2]);
+            let poly = clip_to_footprint(&t, half, lo, hi);
+            let clipped = (poly.n > 0).then(|| {
+                poly.v[..poly.n]
+                    .iter()
+                    .fold((f32::NEG_INFINITY, f32::INFINITY), |(h, l), p| {
+                        (h.max(p.y), l.min(p.y))
+                    })
+            });
+            let exact = footprint_height_range(&t, half.x, half.z);
+            match (clipped, exact) {
+                (Some(c), Some(e)) => {
+                    assert!(
+                        (c.0 - e.0).abs() < 1e-5 && (c.1 - e.1).abs() < 1e-5,
+                        "triangle {t:?}: clipped {c:?}, exact {e:?}"
+                    );
+                    both += 1;
+                    // A corner of the footprint inside the triangle (found by the corner test).
+                    if poly.v[..poly.n]
+                        .iter()
+                        .any(|p| p.x.abs() == half.x && p.z.abs() == half.z)
+                    {
+                        covering += 1;
+                    }
+                }
+                (None, None) => {}
+                // Only a sliver of zero area may be seen by one and not the other.
+                (c, e) => {
+                    let (h, l) = c.or(e).unwrap();
+                    assert!(
+                        (h - l).abs() < 1e-4,
+                        "triangle {t:?}: clipped {c:?}, exact {e:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            both > 10_000 && covering > 50,
+            "{both} overlapping, {covering} with a footprint corner inside"
         );
     }
 
