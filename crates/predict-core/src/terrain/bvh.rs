@@ -560,6 +560,12 @@ impl Terrain for TriangleTerrain {
                     if i0 > i1 {
                         continue;
                     }
+                    // The triangle's plane as heights over the footprint (none when vertical):
+                    // its highest point over the part of a box's footprint within the
+                    // triangle's bounds caps what the triangle can reach under that box.
+                    let nrm = super::narrow::face_normal(&local);
+                    let slope = (nrm.y.abs() > 1e-3 * (nrm.x.abs() + nrm.z.abs()))
+                        .then(|| (-nrm.x / nrm.y, -nrm.z / nrm.y));
                     let mut changed = false;
                     for b in (crate::math::ceil(i0) as usize)
                         ..=(crate::math::floor(i1).min((n - 1) as f32) as usize)
@@ -580,6 +586,17 @@ impl Terrain for TriangleTerrain {
                             continue;
                         }
                         let t = super::narrow::offset(&local, offsets[b]);
+                        if best[b].is_some()
+                            && let Some((gx, gz)) = slope
+                        {
+                            let x = if gx > 0.0 { bhi.x.min(half.x) } else { blo.x.max(-half.x) };
+                            let z = if gz > 0.0 { bhi.z.min(half.z) } else { blo.z.max(-half.z) };
+                            let cap = t[0].y + gx * (x - t[0].x) + gz * (z - t[0].z);
+                            let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
+                            if cap + slack <= -half.y - limits[b] {
+                                continue;
+                            }
+                        }
                         if let Some((toi, inside)) =
                             super::narrow::sweep_down_toi(&t, half, limits[b])
                             && best[b].is_none_or(|(old, _)| toi < old.toi)
