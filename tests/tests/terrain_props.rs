@@ -6,7 +6,8 @@ use parry3d::query::{ShapeCastOptions, cast_shapes};
 use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::terrain::{
-    BoxSweep, BruteForceTerrain, HitStatus, ProfileQuery, Ray, SweepHit, Terrain, TriangleTerrain,
+    BoxSweep, BruteForceTerrain, HitStatus, ProfileHit, ProfileQuery, Ray, SweepHit, Terrain,
+    TriangleTerrain,
 };
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
@@ -144,12 +145,20 @@ proptest! {
         bvh.profile(&query, &mut out).unwrap();
         let mut oracle = [None; 32];
         brute.profile(&query, &mut oracle).unwrap();
+        // Times only: the BVH's own search, and the trait's default (through `profile`).
+        let mut times = [None; 32];
+        bvh.profile_times(&query, &mut times).unwrap();
+        let mut oracle_times = [None; 32];
+        brute.profile_times(&query, &mut oracle_times).unwrap();
         for i in 0..count {
             let single = bvh.sweep_box(&query.sweep(i)).unwrap();
             same(out[i], single)?;
             same(out[i], oracle[i])?;
+            prop_assert_eq!(times[i], out[i].as_ref().map(ProfileHit::from));
+            prop_assert_eq!(oracle_times[i], oracle[i].as_ref().map(ProfileHit::from));
         }
         prop_assert!(out[count..].iter().all(Option::is_none));
+        prop_assert!(times[count..].iter().all(Option::is_none));
     }
 
     /// Clipping (vertical path) and separating axes (the same sweep seen in a rotated world) are
@@ -254,6 +263,46 @@ fn empty_terrain_misses_everything() {
     let mut out = [None; 4];
     t.profile(&q, &mut out).unwrap();
     assert!(out.iter().all(Option::is_none));
+}
+
+#[test]
+fn profile_times_tell_faces_apart_at_any_yaw() {
+    // A level floor at y = 0 facing up, and over half of it a face at y = 0.2 facing down (the
+    // underside of a closed volume): boxes coming down over that half meet its back face, the
+    // rest the floor, at every yaw.
+    let (mut v, mut t) = flat(0.0, 2.0, Vec3::ZERO);
+    let base = v.len() as u32;
+    v.extend([
+        Vec3::new(-2.0, 0.2, -2.0),
+        Vec3::new(0.0, 0.2, -2.0),
+        Vec3::new(0.0, 0.2, 2.0),
+        Vec3::new(-2.0, 0.2, 2.0),
+    ]);
+    // Clockwise seen from above: the normal points down.
+    t.extend([[base, base + 1, base + 2], [base, base + 2, base + 3]]);
+    let terrain = TriangleTerrain::new(v, t).unwrap();
+    for yaw in [0.0f32, 0.7, 2.5, -1.9] {
+        let q = ProfileQuery {
+            start: Vec3::new(-1.5, 0.4, 0.0),
+            end: Vec3::new(1.5, 0.4, 0.0),
+            count: 8,
+            half_extents: Vec3::new(0.05, 0.05, 0.1),
+            yaw,
+            max_distance: 1.0,
+        };
+        let mut full = [None; 8];
+        terrain.profile(&q, &mut full).unwrap();
+        let mut times = [None; 8];
+        terrain.profile_times(&q, &mut times).unwrap();
+        let statuses: Vec<_> = times.iter().map(|h| h.unwrap().status).collect();
+        assert!(
+            statuses.contains(&HitStatus::Clear) && statuses.contains(&HitStatus::BackFace),
+            "yaw {yaw}: {statuses:?}"
+        );
+        for (i, (f, h)) in full.iter().zip(&times).enumerate() {
+            assert_eq!(*h, f.as_ref().map(ProfileHit::from), "yaw {yaw}, box {i}");
+        }
+    }
 }
 
 #[test]

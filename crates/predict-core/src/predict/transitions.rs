@@ -6,7 +6,7 @@ use super::Rejection;
 use super::hull::{MAX_HULL_POINTS, UpperHull};
 use super::landing::foot_box_half_extents;
 use crate::config::PredictConfig;
-use crate::terrain::{HitStatus, MAX_PROFILE_SAMPLES, ProfileQuery, SweepHit, Terrain};
+use crate::terrain::{HitStatus, MAX_PROFILE_SAMPLES, ProfileHit, ProfileQuery, Terrain};
 
 /// Most transition points of one swing (the profile query's limit).
 pub const MAX_TRANSITIONS: usize = MAX_PROFILE_SAMPLES;
@@ -107,9 +107,9 @@ pub fn profile_swing<T: Terrain + ?Sized>(
             max_distance: reach.max(0.0),
         };
         out.query = Some(query);
-        let mut hits: [Option<SweepHit>; MAX_TRANSITIONS] = [None; MAX_TRANSITIONS];
+        let mut hits: [Option<ProfileHit>; MAX_TRANSITIONS] = [None; MAX_TRANSITIONS];
         terrain
-            .profile(&query, &mut hits)
+            .profile_times(&query, &mut hits)
             .map_err(|_| Rejection::Query)?;
         for (k, hit) in hits.iter().enumerate().take(count) {
             let progress = distance * (k + 1) as f32 / (count + 1) as f32;

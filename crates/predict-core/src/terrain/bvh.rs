@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 use glam::Vec3;
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
-use super::query::{BoxSweep, ProfileQuery, Ray, RayHit, SweepHit};
+use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
 use super::{MAX_PROFILE_SAMPLES, Terrain, TerrainError};
 
 /// One BVH node: 32 bytes. `count == 0`: inner node with children at `first` and `first + 1`;
@@ -447,10 +447,93 @@ impl Terrain for TriangleTerrain {
         out: &mut [Option<SweepHit>],
     ) -> Result<(), TerrainError> {
         query.validate(out.len())?;
-        let n = query.count;
-        out[..n].fill(None);
-        if self.nodes.is_empty() || n == 0 {
+        out[..query.count].fill(None);
+        let Some(search) = self.profile_search(query)? else {
             return Ok(());
+        };
+        let ProfileSearch {
+            best,
+            offsets,
+            ax,
+            az,
+            half,
+        } = search;
+        let origin = query.start;
+        for i in 0..query.count {
+            if let Some((pending, tri)) = best[i] {
+                // The contact of the hit kept: the full narrow phase, bounded by its time.
+                let local = super::narrow::to_box_frame(
+                    &super::narrow::offset(&self.mesh.triangle(tri as usize), origin),
+                    ax,
+                    az,
+                );
+                let t = super::narrow::offset(&local, offsets[i]);
+                let mut h =
+                    super::narrow::sweep_down_local(&t, half, pending.toi).map_or(pending, |f| {
+                        super::narrow::LocalHit {
+                            toi: pending.toi,
+                            start_inside: pending.start_inside,
+                            ..f
+                        }
+                    });
+                let c = query.sweep(i).center;
+                h.point = super::narrow::from_box_frame(h.point, ax, az);
+                out[i] = Some(SweepHit::from_local(&h, c, tri));
+            }
+        }
+        Ok(())
+    }
+
+    fn profile_times(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
+        query.validate(out.len())?;
+        out[..query.count].fill(None);
+        let Some(search) = self.profile_search(query)? else {
+            return Ok(());
+        };
+        for (o, b) in out.iter_mut().zip(&search.best).take(query.count) {
+            *o = b.map(|(pending, tri)| {
+                // Only the face's side is left to find: a box moving down meets a back face
+                // where the triangle faces down.
+                let down = super::narrow::face_normal(&self.mesh.triangle(tri as usize)).y < 0.0;
+                ProfileHit {
+                    time_of_impact: pending.toi,
+                    status: if pending.start_inside {
+                        HitStatus::StartInside
+                    } else if down {
+                        HitStatus::BackFace
+                    } else {
+                        HitStatus::Clear
+                    },
+                    triangle: tri,
+                }
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What the profile's search leaves: each box's hit by its time alone, and the boxes' shared
+/// frame (yaw axes, half extents) with each box's offset in it from the query's start.
+struct ProfileSearch {
+    best: [Option<(super::narrow::LocalHit, u32)>; MAX_PROFILE_SAMPLES],
+    offsets: [Vec3; MAX_PROFILE_SAMPLES],
+    ax: Vec3,
+    az: Vec3,
+    half: Vec3,
+}
+
+impl TriangleTerrain {
+    /// The profile's search for every box's first contact, by time of impact alone (`None` for
+    /// an empty terrain or no boxes). `query` is validated already.
+    #[inline]
+    fn profile_search(&self, query: &ProfileQuery) -> Result<Option<ProfileSearch>, TerrainError> {
+        let n = query.count;
+        if self.nodes.is_empty() || n == 0 {
+            return Ok(None);
         }
         let first = PreparedSweep::new(&query.sweep(0))?;
         let (ax, az, half) = first.frame();
@@ -589,8 +672,16 @@ impl Terrain for TriangleTerrain {
                         if best[b].is_some()
                             && let Some((gx, gz)) = slope
                         {
-                            let x = if gx > 0.0 { bhi.x.min(half.x) } else { blo.x.max(-half.x) };
-                            let z = if gz > 0.0 { bhi.z.min(half.z) } else { blo.z.max(-half.z) };
+                            let x = if gx > 0.0 {
+                                bhi.x.min(half.x)
+                            } else {
+                                blo.x.max(-half.x)
+                            };
+                            let z = if gz > 0.0 {
+                                bhi.z.min(half.z)
+                            } else {
+                                blo.z.max(-half.z)
+                            };
                             let cap = t[0].y + gx * (x - t[0].x) + gz * (z - t[0].z);
                             let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
                             if cap + slack <= -half.y - limits[b] {
@@ -633,28 +724,12 @@ impl Terrain for TriangleTerrain {
                 (false, false) => {}
             }
         }
-        for i in 0..n {
-            if let Some((pending, tri)) = best[i] {
-                // The contact of the hit kept: the full narrow phase, bounded by its time.
-                let local = super::narrow::to_box_frame(
-                    &super::narrow::offset(&self.mesh.triangle(tri as usize), origin),
-                    ax,
-                    az,
-                );
-                let t = super::narrow::offset(&local, offsets[i]);
-                let mut h =
-                    super::narrow::sweep_down_local(&t, half, pending.toi).map_or(pending, |f| {
-                        super::narrow::LocalHit {
-                            toi: pending.toi,
-                            start_inside: pending.start_inside,
-                            ..f
-                        }
-                    });
-                let c = query.sweep(i).center;
-                h.point = super::narrow::from_box_frame(h.point, ax, az);
-                out[i] = Some(SweepHit::from_local(&h, c, tri));
-            }
-        }
-        Ok(())
+        Ok(Some(ProfileSearch {
+            best,
+            offsets,
+            ax,
+            az,
+            half,
+        }))
     }
 }

@@ -36,7 +36,9 @@ pub use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
 pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
-pub use query::{BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, ProfileQuery, Ray, RayHit, SweepHit};
+pub use query::{
+    BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit,
+};
 
 /// Static triangle terrain that answers the predictor's queries.
 pub trait Terrain {
@@ -63,6 +65,26 @@ pub trait Terrain {
         query: &ProfileQuery,
         out: &mut [Option<SweepHit>],
     ) -> Result<(), TerrainError>;
+
+    /// As [`profile`](Self::profile), with each hit's time of impact, status and triangle only:
+    /// what the predictor's transition points need. A terrain may answer it faster by not
+    /// working out contact points and normals; the default asks `profile` and keeps those.
+    ///
+    /// # Errors
+    /// As [`profile`](Self::profile).
+    fn profile_times(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
+        query.validate(out.len())?;
+        let mut full = [None; MAX_PROFILE_SAMPLES];
+        self.profile(query, &mut full)?;
+        for (o, h) in out.iter_mut().zip(&full).take(query.count) {
+            *o = h.map(|h| ProfileHit::from(&h));
+        }
+        Ok(())
+    }
 }
 
 /// Why a terrain or a query was refused.

@@ -237,6 +237,28 @@ impl SweepHit {
     }
 }
 
+/// One box's hit in [`Terrain::profile_times`](super::Terrain::profile_times): a
+/// [`SweepHit`] without its contact point and normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileHit {
+    /// Distance moved before contact, metres (0 when the box started touching).
+    pub time_of_impact: f32,
+    /// The triangle touched, an index into the terrain's triangles.
+    pub triangle: u32,
+    /// How the box met it.
+    pub status: HitStatus,
+}
+
+impl From<&SweepHit> for ProfileHit {
+    fn from(h: &SweepHit) -> Self {
+        Self {
+            time_of_impact: h.time_of_impact,
+            triangle: h.triangle,
+            status: h.status,
+        }
+    }
+}
+
 /// The first triangle a [`Ray`] meets.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RayHit {
