@@ -153,8 +153,9 @@ impl PreparedSweep {
             }
             return;
         }
+        // Times of impact and normals; `complete` finds the contact point of the one kept.
         for tri in triangles {
-            if let Some(h) = self.test(&mesh.triangle(tri), *limit)
+            if let Some(h) = self.test_time(&mesh.triangle(tri), *limit)
                 && best.is_none_or(|(b, _)| h.toi < b.toi)
             {
                 *limit = h.toi;
@@ -172,7 +173,9 @@ impl PreparedSweep {
     ) -> Option<(LocalHit, u32)> {
         let (h, tri) = best?;
         if !self.vertical {
-            return Some((h, tri));
+            let t = narrow::offset(&mesh.triangle(tri as usize), self.origin);
+            let point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
+            return Some((LocalHit { point, ..h }, tri));
         }
         // The full test again, bounded by the time found: the same hit, with its contact.
         let full = self
@@ -188,6 +191,18 @@ impl PreparedSweep {
     /// The narrow phase against one triangle (world-space corners).
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
+        let mut h = self.test_time(corners, limit)?;
+        if !self.vertical {
+            let t = narrow::offset(corners, self.origin);
+            h.point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
+        }
+        Some(h)
+    }
+
+    /// [`test`](Self::test), without the contact point for a box that is not upright and
+    /// moving straight down (the search's test; see [`complete`](Self::complete)).
+    #[inline]
+    fn test_time(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
         let t: Tri = narrow::offset(corners, self.origin);
         if self.vertical {
             let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
@@ -208,7 +223,7 @@ impl PreparedSweep {
             if tlo.cmpgt(hi).any() || thi.cmplt(lo).any() {
                 return None;
             }
-            narrow::sweep_box_tri(&t, &self.basis, self.half, self.dir, limit)
+            narrow::sweep_box_tri_time(&t, &self.basis, self.half, self.dir, limit)
         }
     }
 }

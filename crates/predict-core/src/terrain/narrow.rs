@@ -367,8 +367,24 @@ pub(crate) fn from_box_frame(p: Vec3, axis_x: Vec3, axis_z: Vec3) -> Vec3 {
 
 /// General continuous box–triangle test by separating axes: box with rotation `rot` (columns are
 /// its unit axes) and half extents `half`, centred at the origin, moving along unit `dir` for up to
-/// `max_distance`.
+/// `max_distance`. (The terrain queries use its two halves: [`sweep_box_tri_time`] in the search
+/// and [`contact_point`] for the hit kept.)
+#[cfg(test)]
 pub(crate) fn sweep_box_tri(
+    t: &Tri,
+    rot: &Mat3,
+    half: Vec3,
+    dir: Vec3,
+    max_distance: f32,
+) -> Option<LocalHit> {
+    let mut h = sweep_box_tri_time(t, rot, half, dir, max_distance)?;
+    h.point = contact_point(t, rot, half, dir * h.toi);
+    Some(h)
+}
+
+/// [`sweep_box_tri`] without the contact point (left at the origin): the search's test, the
+/// contact of the one hit kept is found after by [`contact_point`].
+pub(crate) fn sweep_box_tri_time(
     t: &Tri,
     rot: &Mat3,
     half: Vec3,
@@ -445,10 +461,9 @@ pub(crate) fn sweep_box_tri(
     } else {
         enter_axis.normalize_or(-dir)
     };
-    let point = contact_point(t, rot, half, dir * toi);
     Some(LocalHit {
         toi,
-        point,
+        point: Vec3::ZERO,
         normal,
         start_inside,
         back_face,
@@ -456,7 +471,7 @@ pub(crate) fn sweep_box_tri(
 }
 
 /// Where a box touches a triangle: the mean of the triangle clipped to the box (slightly grown).
-fn contact_point(t: &Tri, rot: &Mat3, half: Vec3, center: Vec3) -> Vec3 {
+pub(crate) fn contact_point(t: &Tri, rot: &Mat3, half: Vec3, center: Vec3) -> Vec3 {
     let grow = 1e-4 + 1e-5 * half.max_element();
     let mut poly = Poly::tri(t);
     for (axis, h) in [
