@@ -649,10 +649,14 @@ impl TriangleTerrain {
                     let nrm = super::narrow::face_normal(&local);
                     let slope = (nrm.y.abs() > 1e-3 * (nrm.x.abs() + nrm.z.abs()))
                         .then(|| (-nrm.x / nrm.y, -nrm.z / nrm.y));
-                    let mut changed = false;
-                    for b in (crate::math::ceil(i0) as usize)
-                        ..=(crate::math::floor(i1).min((n - 1) as f32) as usize)
-                    {
+                    // The boxes from ceil(i0) to floor(i1), both non-negative here (no libm
+                    // call for either).
+                    let first = i0 as usize;
+                    let first = first + usize::from((first as f32) < i0);
+                    let last = i1.min((n - 1) as f32) as usize;
+                    // Whether a box that held the floor rose above it.
+                    let mut refloor = false;
+                    for b in first..=last {
                         // The narrow phase's own first rejects, on this box's footprint and
                         // reach, before moving the triangle into its frame (conservative: the
                         // narrow phase tests the same bounds exactly).
@@ -692,15 +696,15 @@ impl TriangleTerrain {
                             super::narrow::sweep_down_toi(&t, half, limits[b])
                             && best[b].is_none_or(|(old, _)| toi < old.toi)
                         {
+                            refloor |= bottoms[b] - limits[b] <= floor;
                             limits[b] = toi;
                             best[b] = Some((
                                 super::narrow::LocalHit::pending(toi, inside, half.y),
                                 tri as u32,
                             ));
-                            changed = true;
                         }
                     }
-                    if changed {
+                    if refloor {
                         floor = floor_of(&limits);
                     }
                 }
