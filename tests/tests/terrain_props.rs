@@ -6,8 +6,8 @@ use parry3d::query::{ShapeCastOptions, cast_shapes};
 use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::terrain::{
-    BoxSweep, BruteForceTerrain, HitStatus, ProfileHit, ProfileQuery, Ray, SweepHit, Terrain,
-    TriangleTerrain,
+    BoxSweep, BruteForceTerrain, HitStatus, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, SweepHit,
+    Terrain, TriangleTerrain,
 };
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
@@ -127,6 +127,30 @@ proptest! {
                 prop_assert!((a.distance - b.distance).abs() <= 1e-5);
             }
         }
+    }
+
+    #[test]
+    fn ray_batches_equal_single_rays(mesh in prop_oneof![rough_heightfield(), triangle_soup()], origins in prop::collection::vec(prop::array::uniform3(-0.5f32..2.5), 1..=16), reach in 0.0f32..3.0) {
+        // Heightfield rays hit shared edges and corners often: a tie may report either
+        // triangle, at the same distance.
+        let (bvh, brute) = terrains(&mesh);
+        let origins: Vec<Vec3> = origins.into_iter().map(Vec3::from_array).collect();
+        let mut out = [None; 16];
+        bvh.cast_rays_down(&origins, reach, &mut out).unwrap();
+        let mut oracle = [None; 16];
+        brute.cast_rays_down(&origins, reach, &mut oracle).unwrap();
+        for (i, &o) in origins.iter().enumerate() {
+            let single = bvh.cast_ray(&Ray::new(o, Vec3::NEG_Y, reach)).unwrap();
+            for batch in [out[i], oracle[i]] {
+                prop_assert_eq!(batch.is_some(), single.is_some(), "ray {} from {}", i, o);
+                if let (Some(b), Some(s)) = (batch, single) {
+                    prop_assert_eq!(b.distance, s.distance);
+                    prop_assert_eq!(b.point, s.point);
+                }
+            }
+            prop_assert_eq!(oracle[i], brute.cast_ray(&Ray::new(o, Vec3::NEG_Y, reach)).unwrap());
+        }
+        prop_assert!(out[origins.len()..].iter().all(Option::is_none));
     }
 
     #[test]
@@ -473,4 +497,37 @@ fn bad_input_and_queries_are_refused() {
             capacity: 4
         }
     );
+    // Ray batches: a bad origin or distance is named, and a batch must fit its limit and `out`,
+    // from the BVH and from the trait's default alike.
+    let brute = terrain.to_brute_force();
+    let terrains: [&dyn Terrain; 2] = [&terrain, &brute];
+    for t in terrains {
+        let mut hits = [None; 20];
+        let nan = [Vec3::ZERO, Vec3::new(0.0, f32::NAN, 0.0)];
+        assert_eq!(
+            t.cast_rays_down(&nan, 1.0, &mut hits).unwrap_err(),
+            TerrainError::NonFiniteQuery("origin")
+        );
+        assert_eq!(
+            t.cast_rays_down(&[Vec3::ZERO], -1.0, &mut hits)
+                .unwrap_err(),
+            TerrainError::NegativeQuery("max_distance")
+        );
+        assert_eq!(
+            t.cast_rays_down(&[Vec3::ZERO; 17], 1.0, &mut hits)
+                .unwrap_err(),
+            TerrainError::TooManySamples {
+                count: 17,
+                capacity: MAX_RAY_BATCH
+            }
+        );
+        assert_eq!(
+            t.cast_rays_down(&[Vec3::ZERO; 3], 1.0, &mut hits[..2])
+                .unwrap_err(),
+            TerrainError::TooManySamples {
+                count: 3,
+                capacity: 2
+            }
+        );
+    }
 }

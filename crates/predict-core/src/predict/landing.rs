@@ -5,7 +5,7 @@ use glam::Vec3;
 use super::Rejection;
 use super::hull::UpperHull;
 use crate::config::PredictConfig;
-use crate::terrain::{BoxSweep, HitStatus, Ray, SweepHit, Terrain};
+use crate::terrain::{BoxSweep, HitStatus, SweepHit, Terrain};
 
 /// Points sampled along the sole to rest the foot on the ground.
 const REST_SAMPLES: usize = 5;
@@ -40,16 +40,29 @@ fn rest_foot<T: Terrain + ?Sized>(
     let side = Vec3::Y.cross(fwd);
     let reach = glam::Vec2::new(query.toe_world.x - a.x, query.toe_world.z - a.z).length() * 0.5;
     let (back, front) = (reach - half.z, reach + half.z);
+    // The ground under the sole: samples heel to toe along the centre line, then either side of
+    // the ankle (for the roll), all in one batch of rays.
+    let above = Vec3::new(a.x, sole + 0.01, a.z);
+    let along = |k: usize| back + (front - back) * k as f32 / (REST_SAMPLES - 1) as f32;
+    let mut origins = [above; REST_SAMPLES + 2];
+    for (k, o) in origins[..REST_SAMPLES].iter_mut().enumerate() {
+        *o = above + fwd * along(k);
+    }
+    origins[REST_SAMPLES] = above + side * half.x;
+    origins[REST_SAMPLES + 1] = above - side * half.x;
+    let mut hits = [None; REST_SAMPLES + 2];
+    if terrain
+        .cast_rays_down(&origins, config.vertical_trace_height * 2.0, &mut hits)
+        .is_err()
+    {
+        hits = [None; REST_SAMPLES + 2];
+    }
+    let ground_at = |k: usize| hits[k].filter(|h| !h.back_face).map(|h| h.point.y);
     let mut pts = [glam::Vec2::ZERO; REST_SAMPLES];
     let mut n = 0;
     for k in 0..REST_SAMPLES {
-        let s = back + (front - back) * k as f32 / (REST_SAMPLES - 1) as f32;
-        let origin = Vec3::new(a.x, sole + 0.01, a.z) + fwd * s;
-        let ray = Ray::new(origin, Vec3::NEG_Y, config.vertical_trace_height * 2.0);
-        if let Ok(Some(hit)) = terrain.cast_ray(&ray)
-            && !hit.back_face
-        {
-            pts[n] = glam::Vec2::new(s, hit.point.y);
+        if let Some(y) = ground_at(k) {
+            pts[n] = glam::Vec2::new(along(k), y);
             n += 1;
         }
     }
@@ -85,20 +98,7 @@ fn rest_foot<T: Terrain + ?Sized>(
     }
     // Roll from the ground either side of the ankle (a triangle's own normal would jump between
     // neighbouring faces).
-    let side_height = |k: f32| {
-        let origin = Vec3::new(a.x, sole + 0.01, a.z) + side * (half.x * k);
-        terrain
-            .cast_ray(&Ray::new(
-                origin,
-                Vec3::NEG_Y,
-                config.vertical_trace_height * 2.0,
-            ))
-            .ok()
-            .flatten()
-            .filter(|h| !h.back_face)
-            .map(|h| h.point.y)
-    };
-    let roll = match (side_height(1.0), side_height(-1.0)) {
+    let roll = match (ground_at(REST_SAMPLES), ground_at(REST_SAMPLES + 1)) {
         (Some(l), Some(r)) => (l - r) / (2.0 * half.x),
         _ => 0.0,
     };

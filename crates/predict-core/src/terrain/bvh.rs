@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
-use super::{MAX_PROFILE_SAMPLES, Terrain, TerrainError};
+use super::{MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, Terrain, TerrainError};
 
 /// One BVH node: 32 bytes. `count == 0`: inner node with children at `first` and `first + 1`;
 /// otherwise a leaf holding triangles `first .. first + count`.
@@ -439,6 +439,105 @@ impl Terrain for TriangleTerrain {
             |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
         );
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
+    }
+
+    fn cast_rays_down(
+        &self,
+        origins: &[Vec3],
+        max_distance: f32,
+        out: &mut [Option<RayHit>],
+    ) -> Result<(), TerrainError> {
+        super::query::validate_ray_batch(origins, max_distance, out.len())?;
+        let k = origins.len();
+        out[..k].fill(None);
+        if self.nodes.is_empty() || k == 0 {
+            return Ok(());
+        }
+        // Each ray's own test (so each hit is the one `cast_ray` finds), one traversal for all:
+        // nodes over none of the rays, or below every ray's reach, are skipped.
+        let prepared = PreparedRay::new(&Ray::new(origins[0], Vec3::NEG_Y, max_distance))?;
+        let mut rays = [prepared; MAX_RAY_BATCH];
+        let (mut lo, mut hi) = (origins[0], origins[0]);
+        for (r, &o) in rays.iter_mut().zip(origins) {
+            *r = PreparedRay::new(&Ray::new(o, Vec3::NEG_Y, max_distance))?;
+            lo = lo.min(o);
+            hi = hi.max(o);
+        }
+        let grow = 1e-4;
+        let mut limits = [max_distance; MAX_RAY_BATCH];
+        let mut best: [Option<(f32, bool, u32)>; MAX_RAY_BATCH] = [None; MAX_RAY_BATCH];
+        let floor_of = |limits: &[f32; MAX_RAY_BATCH]| {
+            (0..k)
+                .map(|i| origins[i].y - limits[i])
+                .fold(f32::INFINITY, f32::min)
+        };
+        let mut floor = floor_of(&limits);
+        let visit = |node: &Node, floor: f32| {
+            node.min.x <= hi.x + grow
+                && node.max.x >= lo.x - grow
+                && node.min.z <= hi.z + grow
+                && node.max.z >= lo.z - grow
+                && node.max.y >= floor - grow
+                && node.min.y <= hi.y + grow
+        };
+        let mut stack: Stack<u32> = Stack::new();
+        if visit(self.node(0), floor) {
+            stack.push(0);
+        }
+        while let Some(i) = stack.pop() {
+            let node = self.node(i);
+            if node.max.y < floor - grow {
+                continue; // the floor rose since this node was pushed
+            }
+            if node.count > 0 {
+                for tri in self.leaf(node) {
+                    let c = self.mesh.triangle(tri);
+                    let (tlo, thi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+                    if thi.y < floor - grow {
+                        continue;
+                    }
+                    let mut refloor = false;
+                    for r in 0..k {
+                        let o = origins[r];
+                        // A ray meets the triangle only over its bounds, between its start and
+                        // its reach (a hair of slack: the exact test decides).
+                        if o.x < tlo.x - grow
+                            || o.x > thi.x + grow
+                            || o.z < tlo.z - grow
+                            || o.z > thi.z + grow
+                            || tlo.y > o.y + grow
+                            || thi.y < o.y - limits[r] - grow
+                        {
+                            continue;
+                        }
+                        if let Some((d, back)) = rays[r].test(&c, limits[r])
+                            && best[r].is_none_or(|(bd, _, _)| d < bd)
+                        {
+                            refloor |= o.y - limits[r] <= floor;
+                            limits[r] = d;
+                            best[r] = Some((d, back, tri as u32));
+                        }
+                    }
+                    if refloor {
+                        floor = floor_of(&limits);
+                    }
+                }
+                continue;
+            }
+            let (a, b) = (node.first, node.first + 1);
+            let (na, nb) = (self.node(a), self.node(b));
+            // Rays going down meet higher nodes first: push the lower one first.
+            let (first, second) = if na.max.y >= nb.max.y { (b, a) } else { (a, b) };
+            for c in [first, second] {
+                if visit(self.node(c), floor) {
+                    stack.push(c);
+                }
+            }
+        }
+        for r in 0..k {
+            out[r] = best[r].map(|(d, back, tri)| rays[r].hit(&self.mesh, d, back, tri));
+        }
+        Ok(())
     }
 
     fn profile(

@@ -32,12 +32,15 @@ mod query;
 
 use core::fmt;
 
+use glam::Vec3;
+
 pub use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
 pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
 pub use query::{
-    BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit,
+    BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, RayHit,
+    SweepHit,
 };
 
 /// Static triangle terrain that answers the predictor's queries.
@@ -65,6 +68,27 @@ pub trait Terrain {
         query: &ProfileQuery,
         out: &mut [Option<SweepHit>],
     ) -> Result<(), TerrainError>;
+
+    /// Rays straight down (−Y) from each of `origins`, `max_distance` long, in one traversal:
+    /// what [`cast_ray`](Self::cast_ray) gives for each, into `out[i]` (where two triangles
+    /// meet a ray at exactly the same distance, either may be reported). The default casts them
+    /// one by one.
+    ///
+    /// # Errors
+    /// [`TerrainError`] for a non-finite origin or a bad distance, more than [`MAX_RAY_BATCH`]
+    /// origins, or `out` shorter than `origins`.
+    fn cast_rays_down(
+        &self,
+        origins: &[Vec3],
+        max_distance: f32,
+        out: &mut [Option<RayHit>],
+    ) -> Result<(), TerrainError> {
+        query::validate_ray_batch(origins, max_distance, out.len())?;
+        for (o, &origin) in out.iter_mut().zip(origins) {
+            *o = self.cast_ray(&Ray::new(origin, Vec3::NEG_Y, max_distance))?;
+        }
+        Ok(())
+    }
 
     /// As [`profile`](Self::profile), with each hit's time of impact, status and triangle only:
     /// what the predictor's transition points need. A terrain may answer it faster by not
@@ -108,7 +132,8 @@ pub enum TerrainError {
     NegativeQuery(&'static str),
     /// A query direction is zero.
     ZeroDirection,
-    /// A profile asks for more samples than [`MAX_PROFILE_SAMPLES`] or than `out` holds.
+    /// A profile or a ray batch asks for more samples than it may ([`MAX_PROFILE_SAMPLES`],
+    /// [`MAX_RAY_BATCH`]) or than `out` holds.
     TooManySamples {
         /// Samples asked for.
         count: usize,
@@ -131,7 +156,7 @@ impl fmt::Display for TerrainError {
             Self::NegativeQuery(field) => write!(f, "query field `{field}` is negative"),
             Self::ZeroDirection => f.write_str("query direction is zero"),
             Self::TooManySamples { count, capacity } => {
-                write!(f, "profile asks for {count} samples, {capacity} fit")
+                write!(f, "query asks for {count} samples, {capacity} fit")
             }
         }
     }

@@ -8,6 +8,29 @@ use super::narrow::LocalHit;
 /// Most boxes one [`ProfileQuery`] may sweep.
 pub const MAX_PROFILE_SAMPLES: usize = 32;
 
+/// Most rays one [`Terrain::cast_rays_down`](super::Terrain::cast_rays_down) casts.
+pub const MAX_RAY_BATCH: usize = 16;
+
+/// Checks a batch of downward rays: finite origins, a valid distance, and room for the hits.
+pub(crate) fn validate_ray_batch(
+    origins: &[Vec3],
+    max_distance: f32,
+    capacity: usize,
+) -> Result<(), TerrainError> {
+    for &o in origins {
+        finite3(o, "origin")?;
+    }
+    distance(max_distance, "max_distance")?;
+    let capacity = capacity.min(MAX_RAY_BATCH);
+    if origins.len() > capacity {
+        return Err(TerrainError::TooManySamples {
+            count: origins.len(),
+            capacity,
+        });
+    }
+    Ok(())
+}
+
 /// An oriented box moving along a direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoxSweep {
