@@ -3,7 +3,7 @@
 //! Every function works in coordinates relative to the query's origin (the box centre or ray
 //! origin), so that terrain far from the world origin (1e5 m) keeps sub-millimetre precision.
 
-use glam::{Mat3, Vec3};
+use glam::{BVec4A, Mat3, Vec3, Vec4};
 
 /// Triangle vertices relative to the query origin.
 pub(crate) type Tri = [Vec3; 3];
@@ -273,56 +273,69 @@ fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
 /// and the rectangle's corners inside the triangle.
 #[inline]
 fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
-    let (mut h, mut l) = (f32::NEG_INFINITY, f32::INFINITY);
-    for i in 0..3 {
-        let a = t[i];
-        let b = t[if i == 2 { 0 } else { i + 1 }];
-        let d = b - a;
-        // Liang–Barsky: the part `a + d·s`, `s0 <= s <= s1`, inside both slabs.
-        let (mut s0, mut s1) = (0.0f32, 1.0f32);
-        for (p, dp, e) in [(a.x, d.x, hx), (a.z, d.z, hz)] {
-            if dp != 0.0 {
-                let inv = 1.0 / dp;
-                let (u, v) = ((-e - p) * inv, (e - p) * inv);
-                s0 = s0.max(u.min(v));
-                s1 = s1.min(u.max(v));
-            } else if p.abs() > e {
-                s1 = -1.0;
-            }
-        }
-        if s0 <= s1 {
-            let y0 = if s0 == 0.0 { a.y } else { a.y + d.y * s0 };
-            let y1 = if s1 == 1.0 { b.y } else { a.y + d.y * s1 };
-            h = h.max(y0.max(y1));
-            l = l.min(y0.min(y1));
-        }
-    }
+    // Four lanes (SSE2 where there is one): the three edges a→b, then the footprint's four
+    // corners. Lane by lane the same arithmetic as one at a time.
+    let lanes = |f: fn(Vec3) -> f32, k: [usize; 3]| {
+        Vec4::new(f(t[k[0]]), f(t[k[1]]), f(t[k[2]]), 0.0)
+    };
+    let (x, y, z): (fn(Vec3) -> f32, fn(Vec3) -> f32, fn(Vec3) -> f32) =
+        (|p| p.x, |p| p.y, |p| p.z);
+    let (a, b) = ([0, 1, 2], [1, 2, 0]);
+    let (ax, ay, az) = (lanes(x, a), lanes(y, a), lanes(z, a));
+    let (bx, by, bz) = (lanes(x, b), lanes(y, b), lanes(z, b));
+    let (dx, dy, dz) = (bx - ax, by - ay, bz - az);
+    // Liang–Barsky per edge: the part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge
+    // parallel to a slab keeps all of itself or nothing.
+    let slab = |p: Vec4, d: Vec4, e: f32| {
+        let parallel = d.cmpeq(Vec4::ZERO);
+        let inv = Vec4::ONE / d;
+        let (u, v) = ((Vec4::splat(-e) - p) * inv, (Vec4::splat(e) - p) * inv);
+        let outside = parallel & p.abs().cmpgt(Vec4::splat(e));
+        (
+            Vec4::select(parallel, Vec4::NEG_INFINITY, u.min(v)),
+            Vec4::select(
+                parallel,
+                Vec4::select(outside, Vec4::NEG_ONE, Vec4::INFINITY),
+                u.max(v),
+            ),
+        )
+    };
+    let (x0, x1) = slab(ax, dx, hx);
+    let (z0, z1) = slab(az, dz, hz);
+    let s0 = x0.max(Vec4::ZERO).max(z0);
+    let s1 = x1.min(Vec4::ONE).min(z1);
+    let edge = s0.cmple(s1) & BVec4A::new(true, true, true, false);
+    let y0 = Vec4::select(s0.cmpeq(Vec4::ZERO), ay, ay + dy * s0);
+    let y1 = Vec4::select(s1.cmpeq(Vec4::ONE), by, ay + dy * s1);
+    let mut h = Vec4::select(edge, y0.max(y1), Vec4::NEG_INFINITY);
+    let mut l = Vec4::select(edge, y0.min(y1), Vec4::INFINITY);
     // The rectangle's corners inside the triangle's footprint, at the triangle's plane (none
     // for a vertical triangle, whose footprint is a segment its edges already cover).
     let n = face_normal(t);
     if n.y != 0.0 {
-        let (ymin, ymax) = (
-            t[0].y.min(t[1].y).min(t[2].y),
-            t[0].y.max(t[1].y).max(t[2].y),
-        );
-        let s = n.y.signum();
-        for (cx, cz) in [(-hx, -hz), (hx, -hz), (hx, hz), (-hx, hz)] {
-            let mut inside = true;
-            for i in 0..3 {
-                let a = t[i];
-                let b = t[if i == 2 { 0 } else { i + 1 }];
-                // (b − a) × (c − a), its y: the side of edge a→b that c lies on.
-                let e = (b.z - a.z) * (cx - a.x) - (b.x - a.x) * (cz - a.z);
-                inside &= e * s >= 0.0;
-            }
-            if inside {
-                let y = t[0].y - (n.x * (cx - t[0].x) + n.z * (cz - t[0].z)) / n.y;
-                let y = y.clamp(ymin, ymax);
-                h = h.max(y);
-                l = l.min(y);
-            }
+        let cx = Vec4::new(-hx, hx, hx, -hx);
+        let cz = Vec4::new(-hz, -hz, hz, hz);
+        let s = Vec4::splat(n.y.signum());
+        let mut inside = BVec4A::splat(true);
+        for i in 0..3 {
+            let (a, b) = (t[i], t[if i == 2 { 0 } else { i + 1 }]);
+            // (b − a) × (c − a), its y: the side of edge a→b that c lies on.
+            let e = Vec4::splat(b.z - a.z) * (cx - Vec4::splat(a.x))
+                - Vec4::splat(b.x - a.x) * (cz - Vec4::splat(a.z));
+            inside &= (e * s).cmpge(Vec4::ZERO);
+        }
+        if inside.any() {
+            let (ymin, ymax) = (t[0].y.min(t[1].y).min(t[2].y), t[0].y.max(t[1].y).max(t[2].y));
+            let y = Vec4::splat(t[0].y)
+                - (Vec4::splat(n.x) * (cx - Vec4::splat(t[0].x))
+                    + Vec4::splat(n.z) * (cz - Vec4::splat(t[0].z)))
+                    / Vec4::splat(n.y);
+            let y = y.max(Vec4::splat(ymin)).min(Vec4::splat(ymax));
+            h = h.max(Vec4::select(inside, y, Vec4::NEG_INFINITY));
+            l = l.min(Vec4::select(inside, y, Vec4::INFINITY));
         }
     }
+    let (h, l) = (h.max_element(), l.min_element());
     (h >= l).then_some((h, l))
 }
 
