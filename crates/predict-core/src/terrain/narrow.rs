@@ -275,14 +275,13 @@ fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
 fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
     // Four lanes (SSE2 where there is one): the three edges a→b, then the footprint's four
     // corners. Lane by lane the same arithmetic as one at a time.
-    let lanes = |f: fn(Vec3) -> f32, k: [usize; 3]| {
-        Vec4::new(f(t[k[0]]), f(t[k[1]]), f(t[k[2]]), 0.0)
+    // Coordinate `c` of each edge's start (`next == false`) or end.
+    let lanes = |c: usize, next: bool| {
+        let k = if next { [1, 2, 0] } else { [0, 1, 2] };
+        Vec4::new(t[k[0]][c], t[k[1]][c], t[k[2]][c], 0.0)
     };
-    let (x, y, z): (fn(Vec3) -> f32, fn(Vec3) -> f32, fn(Vec3) -> f32) =
-        (|p| p.x, |p| p.y, |p| p.z);
-    let (a, b) = ([0, 1, 2], [1, 2, 0]);
-    let (ax, ay, az) = (lanes(x, a), lanes(y, a), lanes(z, a));
-    let (bx, by, bz) = (lanes(x, b), lanes(y, b), lanes(z, b));
+    let (ax, ay, az) = (lanes(0, false), lanes(1, false), lanes(2, false));
+    let (bx, by, bz) = (lanes(0, true), lanes(1, true), lanes(2, true));
     let (dx, dy, dz) = (bx - ax, by - ay, bz - az);
     // Liang–Barsky per edge: the part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge
     // parallel to a slab keeps all of itself or nothing.
@@ -325,7 +324,10 @@ fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
             inside &= (e * s).cmpge(Vec4::ZERO);
         }
         if inside.any() {
-            let (ymin, ymax) = (t[0].y.min(t[1].y).min(t[2].y), t[0].y.max(t[1].y).max(t[2].y));
+            let (ymin, ymax) = (
+                t[0].y.min(t[1].y).min(t[2].y),
+                t[0].y.max(t[1].y).max(t[2].y),
+            );
             let y = Vec4::splat(t[0].y)
                 - (Vec4::splat(n.x) * (cx - Vec4::splat(t[0].x))
                     + Vec4::splat(n.z) * (cz - Vec4::splat(t[0].z)))
