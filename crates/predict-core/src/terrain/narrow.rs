@@ -417,11 +417,20 @@ pub(crate) fn sweep_box_tri_time(
     let mut exit = f32::INFINITY;
     let mut enter_axis = n;
 
-    let mut test = |l: Vec3| -> bool {
+    // The face normal, the box's axes, then their crosses with the edges: in that order, one
+    // loop (a closure called 13 times was not inlined).
+    let mut candidates = [n; 13];
+    for (k, a) in axes.iter().enumerate() {
+        candidates[1 + k] = *a;
+        for (j, e) in edges.iter().enumerate() {
+            candidates[4 + 3 * k + j] = a.cross(*e);
+        }
+    }
+    for l in candidates {
         let ll = l.length_squared();
         // Parallel edge pairs give no axis; skip them.
         if !(ll > 1e-12 * scale * scale) {
-            return true;
+            continue;
         }
         let r = half.x * axes[0].dot(l).abs()
             + half.y * axes[1].dot(l).abs()
@@ -433,7 +442,10 @@ pub(crate) fn sweep_box_tri_time(
         let hi = p0.max(p1).max(p2) + r;
         let s = dir.dot(l);
         if s == 0.0 {
-            return lo <= 0.0 && hi >= 0.0;
+            if lo <= 0.0 && hi >= 0.0 {
+                continue;
+            }
+            return None;
         }
         let (a, b) = if s > 0.0 {
             (lo / s, hi / s)
@@ -446,22 +458,8 @@ pub(crate) fn sweep_box_tri_time(
         }
         exit = exit.min(b);
         // Separated on this axis for the whole sweep, or first touching beyond the reach.
-        enter <= exit && enter <= max_distance && exit >= 0.0
-    };
-
-    if !test(n) {
-        return None;
-    }
-    for a in axes {
-        if !test(a) {
+        if !(enter <= exit && enter <= max_distance && exit >= 0.0) {
             return None;
-        }
-    }
-    for a in axes {
-        for e in edges {
-            if !test(a.cross(e)) {
-                return None;
-            }
         }
     }
     if exit < 0.0 || enter > max_distance || enter > exit {
