@@ -211,6 +211,17 @@ fn benches(c: &mut Criterion) {
             black_box(&out);
         })
     });
+    // What the predictor asks: times of impact alone, no contact points.
+    let mut times = [None; 10];
+    g.bench_function("bvh_times", |b| {
+        b.iter(|| {
+            i = (i + 1) % QUERIES;
+            terrain
+                .profile_times(black_box(&profiles[i]), &mut times)
+                .unwrap();
+            black_box(&times);
+        })
+    });
     g.bench_function("separate_sweeps", |b| {
         b.iter(|| {
             i = (i + 1) % QUERIES;
