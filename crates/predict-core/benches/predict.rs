@@ -373,6 +373,75 @@ fn benches(c: &mut Criterion) {
     let queries: u64 = crowd.iter().map(|w| w.ik.prediction_queries()).sum();
     let traces: u64 = crowd.iter().map(|w| w.ik.reactive_traces()).sum();
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
+    crowd_split(&mut crowd, &clip, &big, &config, t, dt);
+}
+
+/// Where a crowd frame's time goes (printed, not a criterion figure): 60 more frames with each
+/// walker timed on its own, split into walkers with a lift-off that frame and the rest; then the
+/// next frame's lift-offs replayed one walker at a time with everything in cache.
+fn crowd_split(
+    crowd: &mut [Walker],
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    mut t: f32,
+    dt: f32,
+) {
+    use std::time::Instant;
+    const FRAMES: usize = 60;
+    let (mut lift, mut rest) = (Vec::new(), Vec::new());
+    for _ in 0..FRAMES {
+        t += dt;
+        for w in crowd.iter_mut() {
+            let before = w.ik.prediction_queries();
+            let start = Instant::now();
+            step(w, clip, terrain, config, t, dt);
+            let took = start.elapsed().as_secs_f64() * 1e6;
+            if w.ik.prediction_queries() > before {
+                lift.push(took);
+            } else {
+                rest.push(took);
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    let (lifts, others) = (lift.len(), rest.len());
+    let (sum_lift, sum_rest): (f64, f64) = (lift.iter().sum(), rest.iter().sum());
+    eprintln!(
+        "crowd split over {FRAMES} frames: {:.1} lift-offs a frame, {:.1} us each (median), {:.2} ms a frame; {} other walkers, {:.3} us each (median), {:.2} ms a frame",
+        lifts as f64 / FRAMES as f64,
+        median(&mut lift),
+        sum_lift / 1e3 / FRAMES as f64,
+        others / FRAMES,
+        median(&mut rest),
+        sum_rest / 1e3 / FRAMES as f64,
+    );
+    // The next frame's lift-offs, each replayed 20 times on a clone with a warm cache.
+    t += dt;
+    let mut hot = Vec::new();
+    for w in crowd.iter() {
+        let mut probe = w.clone();
+        step(&mut probe, clip, terrain, config, t, dt);
+        if probe.ik.prediction_queries() == w.ik.prediction_queries() {
+            continue;
+        }
+        let mut best = f64::MAX;
+        for _ in 0..20 {
+            let mut x = w.clone();
+            let start = Instant::now();
+            step(&mut x, clip, terrain, config, t, dt);
+            best = best.min(start.elapsed().as_secs_f64() * 1e6);
+        }
+        hot.push(best);
+    }
+    eprintln!(
+        "crowd: the next frame's {} lift-offs replayed in cache: {:.1} us each (median of each one's best of 20)",
+        hot.len(),
+        median(&mut hot)
+    );
 }
 
 criterion_group! {
