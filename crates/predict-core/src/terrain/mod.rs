@@ -4,12 +4,15 @@
 //! feature is on); its traversal is this crate's own `no_std` code, nearest-first with a shrinking
 //! interval. [`BruteForceTerrain`] answers the same queries by testing every triangle: the oracle.
 //!
-//! Narrow phases are exact: a vertical sweep of a yaw-rotated box clips each triangle to the
-//! box's footprint; any other sweep runs a separating-axis continuous test (13 axes).
+//! Narrow phases are exact: a vertical sweep of a yaw-rotated box takes the highest point of each
+//! triangle over the box's footprint; any other sweep runs a separating-axis continuous test (13
+//! axes). The batched queries ([`Terrain::profile`], [`Terrain::profile_times`],
+//! [`Terrain::cast_rays_down`]) answer several sweeps or rays in one traversal, each exactly as
+//! its one-at-a-time form would.
 //!
 //! ```
 //! use predict_core::glam::Vec3;
-//! use predict_core::terrain::{BoxSweep, Terrain, TriangleTerrain};
+//! use predict_core::terrain::{BoxSweep, ProfileQuery, Terrain, TriangleTerrain};
 //!
 //! // A 10 m square of flat ground at y = 0.
 //! let vertices = vec![Vec3::new(-5.0, 0.0, -5.0), Vec3::new(-5.0, 0.0, 5.0), Vec3::new(5.0, 0.0, 5.0), Vec3::new(5.0, 0.0, -5.0)];
@@ -19,6 +22,25 @@
 //! let hit = terrain.sweep_box(&sweep)?.expect("the ground is under the box");
 //! assert!((hit.time_of_impact - 0.45).abs() < 1e-5);
 //! assert!(hit.status.is_clear());
+//!
+//! // Three rays straight down, 2 m long, in one traversal; the last starts past the ground's edge.
+//! let origins = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(2.0, 0.5, -1.0), Vec3::new(6.0, 1.0, 0.0)];
+//! let mut hits = [None; 3];
+//! terrain.cast_rays_down(&origins, 2.0, &mut hits)?;
+//! assert_eq!(hits.map(|h| h.map(|h| h.distance)), [Some(1.0), Some(0.5), None]);
+//!
+//! // Five foot boxes from (0, 0.3, 0) to (0, 0.3, 1), swept down together: times of impact only.
+//! let query = ProfileQuery {
+//!     start: Vec3::new(0.0, 0.3, 0.0),
+//!     end: Vec3::new(0.0, 0.3, 1.0),
+//!     count: 5,
+//!     half_extents: Vec3::new(0.06, 0.05, 0.13),
+//!     yaw: 0.0,
+//!     max_distance: 1.0,
+//! };
+//! let mut times = [None; 5];
+//! terrain.profile_times(&query, &mut times)?;
+//! assert!(times.iter().all(|h| h.is_some_and(|h| (h.time_of_impact - 0.25).abs() < 1e-6)));
 //! # Ok::<(), predict_core::terrain::TerrainError>(())
 //! ```
 
