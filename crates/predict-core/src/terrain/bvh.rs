@@ -663,6 +663,10 @@ impl TriangleTerrain {
             (offsets[0].x, step.x, 1.0 / step.x, half.x),
             (offsets[0].z, step.z, 1.0 / step.z, half.z),
         ];
+        // The boxes advance mostly along one of the two: its bounds pick the boxes over a
+        // triangle; along the other, the triangle only has to meet the boxes' union (each box
+        // then tests its own footprint).
+        let along_x = step.x.abs() > step.z.abs();
         let aabb_half = Vec3::new(
             half.x * ax.x.abs() + half.z * az.x.abs(),
             half.y,
@@ -730,14 +734,20 @@ impl TriangleTerrain {
                         local[0].max(local[1]).max(local[2]),
                     );
                     let (mut i0, mut i1) = (0.0f32, (n - 1) as f32);
-                    for ((o, st, inv, e), (l, h)) in axes.iter().zip([(lo.x, hi.x), (lo.z, hi.z)]) {
-                        if st.abs() > 1e-6 {
-                            let (a, b) = ((l - e - o) * inv, (h + e - o) * inv);
-                            i0 = i0.max(a.min(b) - 1e-3);
-                            i1 = i1.min(a.max(b) + 1e-3);
-                        } else if l - e > o + 1e-4 || h + e < o - 1e-4 {
-                            i1 = -1.0;
-                        }
+                    let ((o, st, inv, e), (l, h), (ml, mh), (ul, uh)) = if along_x {
+                        (axes[0], (lo.x, hi.x), (lo.z, hi.z), lz)
+                    } else {
+                        (axes[1], (lo.z, hi.z), (lo.x, hi.x), lx)
+                    };
+                    if mh < ul || ml > uh {
+                        continue;
+                    }
+                    if st.abs() > 1e-6 {
+                        let (a, b) = ((l - e - o) * inv, (h + e - o) * inv);
+                        i0 = i0.max(a.min(b) - 1e-3);
+                        i1 = i1.min(a.max(b) + 1e-3);
+                    } else if l - e > o + 1e-4 || h + e < o - 1e-4 {
+                        continue;
                     }
                     if i0 > i1 {
                         continue;
