@@ -545,17 +545,21 @@ mod tests {
         ]
     }
 
-    #[test]
-    fn the_search_test_agrees_with_the_full_narrow_phase() {
-        // Random triangles near a foot box, a third of them level (floors, treads) and some
-        // vertical (risers): the time-only test must give exactly the full test's answer.
-        let mut x = 0x9e37_79b9u32;
-        let mut next = move || {
+    /// Reproducible numbers in `[-1, 1]` (xorshift32) from a non-zero seed.
+    fn uniform(mut x: u32) -> impl FnMut() -> f32 {
+        move || {
             x ^= x << 13;
             x ^= x >> 17;
             x ^= x << 5;
             (x as f32 / u32::MAX as f32) * 2.0 - 1.0
-        };
+        }
+    }
+
+    #[test]
+    fn the_search_test_agrees_with_the_full_narrow_phase() {
+        // Random triangles near a foot box, a third of them level (floors, treads) and some
+        // vertical (risers): the time-only test must give exactly the full test's answer.
+        let mut next = uniform(0x9e37_79b9);
         let half = Vec3::new(0.06, 0.05, 0.13);
         let (mut hits, mut level_hits) = (0, 0);
         for k in 0..20_000 {
@@ -597,13 +601,7 @@ mod tests {
     fn footprint_heights_match_the_clipped_polygon() {
         // The exact heights without a polygon against Sutherland–Hodgman clipping, on random
         // triangles around the footprint (some vertical, some covering it whole).
-        let mut x = 0x2545_f491u32;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 17;
-            x ^= x << 5;
-            (x as f32 / u32::MAX as f32) * 2.0 - 1.0
-        };
+        let mut next = uniform(0x2545_f491);
         let half = Vec3::new(0.06, 0.05, 0.13);
         let (mut both, mut covering) = (0, 0);
         for k in 0..50_000 {
