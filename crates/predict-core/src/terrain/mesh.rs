@@ -72,7 +72,7 @@ pub(crate) struct PreparedSweep {
     half: Vec3,
     /// Half extents of the box's world AABB.
     aabb_half: Vec3,
-    /// Upright box moving straight down: the clipping narrow phase.
+    /// Upright box moving straight down: the footprint narrow phase.
     vertical: bool,
     /// Moving straight down (upright or tilted): node tests need no slabs.
     down: bool,

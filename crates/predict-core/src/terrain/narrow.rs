@@ -127,7 +127,8 @@ fn over_footprint(lo: Vec3, hi: Vec3, half: Vec3) -> bool {
     lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z
 }
 
-/// Vertical sweep of a yaw-rotated box straight down (−Y), exact by clipping.
+/// Vertical sweep of a yaw-rotated box straight down (−Y), exact: the heights of the triangle
+/// over the footprint ([`footprint_height_range`]), the contact by clipping.
 ///
 /// `t` holds the triangle in the box's own frame: `x` and `z` along the box's horizontal axes,
 /// `y` up, relative to the box centre. The box is a vertical prism over its footprint, so it
@@ -211,8 +212,8 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
 
 /// The time of impact alone of [`sweep_down_local`], and whether the box starts touching: the
 /// search's test (the contact of the one hit kept is worked out by [`sweep_down_local`] after).
-/// The same bounds, clipping and comparisons, so the same answer; a level triangle (a floor, a
-/// tread) needs no clipping, only an overlap test.
+/// The same bounds, heights and comparisons, so the same answer; a level triangle (a floor, a
+/// tread) needs only an overlap test.
 #[inline]
 pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(f32, bool)> {
     let bottom = -half.y;
