@@ -398,8 +398,9 @@ pub(crate) fn sweep_box_tri(
     Some(h)
 }
 
-/// [`sweep_box_tri`] without the contact point (left at the origin): the search's test, the
-/// contact of the one hit kept is found after by [`contact_point`].
+/// General continuous box–triangle test by separating axes (as `sweep_box_tri`, the tests'
+/// whole form), without the contact point (left at the origin): the search's test; the contact
+/// of the one hit kept is found after by [`contact_point`].
 pub(crate) fn sweep_box_tri_time(
     t: &Tri,
     rot: &Mat3,
