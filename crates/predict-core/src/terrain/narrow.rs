@@ -2,6 +2,8 @@
 //!
 //! Every function works in coordinates relative to the query's origin (the box centre or ray
 //! origin), so that terrain far from the world origin (1e5 m) keeps sub-millimetre precision.
+//! A single triangle kilometres across is another matter: the separating-axis test projects its
+//! far corners, and single precision then costs it some of that; such ground is better split.
 
 use glam::{BVec4A, Mat3, Vec3, Vec4};
 
