@@ -80,9 +80,8 @@ fn foot_ik_update_never_allocates() {
             moving: true,
         };
         let out = ik.update(&input, &terrain, &config).unwrap();
-        lifts += out.debug[..2]
-            .iter()
-            .filter(|d| d.in_swing && d.swing_progress == 0.0)
+        lifts += (0..2)
+            .filter(|&f| out.in_swing[f] && out.swing_progress[f] == 0.0)
             .count();
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);

@@ -17,7 +17,7 @@ fn walk_frames(
     fps: u32,
     seconds: f32,
     config: &PredictConfig,
-    mut each: impl FnMut(usize, &predict_core::predict::FrameOutput),
+    mut each: impl FnMut(usize, &FootIk),
 ) {
     let c = Character::generated();
     let clips = [&c.walk];
@@ -47,8 +47,8 @@ fn walk_frames(
             run_weight: 0.0,
             moving: true,
         };
-        let out = ik.update(&input, terrain, config).unwrap();
-        each(k, out);
+        ik.update(&input, terrain, config).unwrap();
+        each(k, &ik);
     }
 }
 
@@ -109,10 +109,11 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
     let mut pending: [Option<Vec3>; 2] = [None; 2];
     let mut arrivals = 0;
     let mut prev_swing = [false; 2];
-    walk_frames(&terrain, 60, 7.0, &config, |_, out| {
+    walk_frames(&terrain, 60, 7.0, &config, |_, ik| {
+        let (out, debug) = (ik.output(), ik.debug());
         for f in 0..2 {
-            let d = &out.debug[f];
-            if d.in_swing && d.swing_progress == 0.0 {
+            let d = &debug[f];
+            if out.in_swing[f] && out.swing_progress[f] == 0.0 {
                 if let (Some(plan), Some(hit)) = (d.plan, d.landing.hit) {
                     if hit.status == HitStatus::Clear
                         && hit.normal.y > 0.999
@@ -131,7 +132,7 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
                 }
                 pending[f] = d.plan.map(|p| p.landing);
             }
-            if prev_swing[f] && !d.in_swing {
+            if prev_swing[f] && !out.in_swing[f] {
                 if let Some(landing) = pending[f].take() {
                     let at = out.targets.feet()[f].ankle_world;
                     assert!(
@@ -141,7 +142,7 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
                     arrivals += 1;
                 }
             }
-            prev_swing[f] = d.in_swing;
+            prev_swing[f] = out.in_swing[f];
         }
     });
     assert!(checked >= 5, "{checked} landings checked");
@@ -154,10 +155,11 @@ fn landings_agree_at_30_60_and_144_hz() {
     let config = PredictConfig::default();
     let landings = |fps: u32| {
         let mut v: [Vec<Vec3>; 2] = [Vec::new(), Vec::new()];
-        walk_frames(&terrain, fps, 6.0, &config, |_, out| {
+        walk_frames(&terrain, fps, 6.0, &config, |_, ik| {
+            let (out, debug) = (ik.output(), ik.debug());
             for f in 0..2 {
-                let d = &out.debug[f];
-                if d.in_swing && d.swing_progress == 0.0 {
+                let d = &debug[f];
+                if out.in_swing[f] && out.swing_progress[f] == 0.0 {
                     if let Some(p) = d.plan {
                         v[f].push(p.landing);
                     }
@@ -207,10 +209,11 @@ fn rejections_never_jump() {
         let mut prev: Option<[Vec3; 2]> = None;
         let mut prev_pelvis = 0.0f32;
         let mut rejections = 0;
-        walk_frames(&terrain, 60, 6.0, &config, |k, out| {
-            rejections += out.debug[..2]
-                .iter()
-                .filter(|d| d.in_swing && d.swing_progress == 0.0 && d.rejection.is_some())
+        walk_frames(&terrain, 60, 6.0, &config, |k, ik| {
+            let (out, debug) = (ik.output(), ik.debug());
+            rejections += (0..2)
+                .filter(|&f| out.in_swing[f] && out.swing_progress[f] == 0.0)
+                .filter(|&f| debug[f].rejection.is_some())
                 .count();
             let offs = [0, 1].map(|f| out.targets.feet()[f].offset_world);
             if let Some(p) = prev {
@@ -245,10 +248,11 @@ fn rejection_reasons_name_the_obstacle() {
     let terrain = scenes::single_box(80, 3.0).terrain().unwrap();
     let config = PredictConfig::default();
     let mut seen = Vec::new();
-    walk_frames(&terrain, 60, 4.0, &config, |_, out| {
-        for d in &out.debug[..2] {
+    walk_frames(&terrain, 60, 4.0, &config, |_, ik| {
+        let (out, debug) = (ik.output(), ik.debug());
+        for (f, d) in debug.iter().enumerate() {
             if let Some(r) = d.rejection {
-                if d.in_swing && d.swing_progress == 0.0 {
+                if out.in_swing[f] && out.swing_progress[f] == 0.0 {
                     seen.push(r);
                 }
             }
@@ -351,11 +355,11 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
             run_weight: 0.0,
             moving: true,
         };
-        let out = ik.update(&input, &terrain, &config).unwrap();
+        let out = *ik.update(&input, &terrain, &config).unwrap();
         assert_eq!(out.targets.feet().len(), 4);
         for f in 0..4 {
-            let d = &out.debug[f];
-            if d.in_swing && d.swing_progress == 0.0 && d.plan.is_some() {
+            let d = &ik.debug()[f];
+            if out.in_swing[f] && out.swing_progress[f] == 0.0 && d.plan.is_some() {
                 plans[f] += 1;
             }
             assert!(out.targets.feet()[f].ankle_world.is_finite());

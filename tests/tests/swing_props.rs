@@ -105,11 +105,11 @@ proptest! {
                 root_velocity: Vec3::Z * 1.4, yaw_rate: 0.0, clips: &clips, weights: &[1.0],
                 times: ClipTimes::PerClip(&times), legs: &legs, run_weight: 0.0, moving: true,
             };
-            let out = ik.update(&input, &terrain, &config).unwrap();
+            let out = *ik.update(&input, &terrain, &config).unwrap();
             for f in 0..2 {
-                let d = &out.debug[f];
+                let d = &ik.debug()[f];
                 let Some(plan) = d.plan else { continue };
-                if !(d.in_swing && d.swing_progress == 0.0) {
+                if !(out.in_swing[f] && out.swing_progress[f] == 0.0) {
                     continue;
                 }
                 swings += 1;

@@ -11,8 +11,8 @@ use glam::{Quat, Vec3};
 use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
 use predict_core::config::PredictConfig;
 use predict_core::curve::{Key, Vec3Curve};
-use predict_core::phase::PhasePlacement;
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+use predict_core::phase::{MAX_FEET, PhasePlacement};
+use predict_core::predict::{ClipTimes, FootDebug, FootIk, FrameInput, LegPose};
 use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
 use predict_core::terrain::TriangleTerrain;
 
@@ -253,13 +253,14 @@ fn benches(c: &mut Criterion) {
     );
     let mut probe = w.clone();
     step(&mut probe, &clip, &terrain, &config, t_lift, dt);
-    if let Some(q) = probe.ik.output().debug[0].profile.query {
+    if let Some(q) = probe.ik.debug()[0].profile.query {
         eprintln!(
-            "lift event: a profile of {} boxes over {:.2} m; FootIk is {} bytes ({} of them the output and debug record)",
+            "lift event: a profile of {} boxes over {:.2} m; FootIk is {} bytes ({} of them the output), its debug record {} more on the heap",
             q.count,
             q.start.distance(q.end),
             core::mem::size_of::<FootIk>(),
-            core::mem::size_of::<predict_core::predict::FrameOutput>()
+            core::mem::size_of::<predict_core::predict::FrameOutput>(),
+            core::mem::size_of::<[FootDebug; MAX_FEET]>()
         );
     }
     let stair_terrain = stairs();

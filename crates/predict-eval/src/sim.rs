@@ -845,8 +845,9 @@ impl Walker {
         &self.ik
     }
 
-    /// The solver's full output of the last step: targets of both modes and the debug record of
-    /// every prediction step.
+    /// The solver's output of the last step: targets of both modes, swing states and blend
+    /// weights (the record of every prediction step is [`FootIk::debug`], through
+    /// [`ik`](Self::ik)).
     #[must_use]
     pub fn output(&self) -> &FrameOutput {
         self.ik.output()
@@ -865,13 +866,13 @@ impl Walker {
         for (f, h) in heights.iter_mut().enumerate().take(input.legs.len()) {
             *h = self.ik.foot_height(f, config);
         }
-        let output = self.ik.update(input, terrain, config)?;
+        self.ik.update(input, terrain, config)?;
         Ok(record(
             time,
             input,
             driver.rig().hip_height,
             (driver.limbs(), &heights),
-            output,
+            &self.ik,
             self.mode,
             &mut self.predicted,
         ))
@@ -1105,10 +1106,11 @@ fn record(
     input: &FrameInput<'_>,
     hip_height: f32,
     (limbs, foot_heights): (&[Limb], &[f32; MAX_FEET]),
-    output: &predict_core::predict::FrameOutput,
+    ik: &FootIk,
     mode: Mode,
     predicted: &mut [Option<Vec3>; MAX_FEET],
 ) -> Frame {
+    let output = ik.output();
     let targets = output.targets;
     let (root, rotation) = (input.root_position, input.root_rotation);
     let mut frame = Frame {
@@ -1120,11 +1122,11 @@ fn record(
         ..Frame::default()
     };
     for (side, leg) in input.legs.iter().enumerate() {
-        let debug = &output.debug[side];
-        if debug.in_swing {
-            if debug.swing_progress == 0.0 || predicted[side].is_none() {
+        let in_swing = output.in_swing[side];
+        if in_swing {
+            if output.swing_progress[side] == 0.0 || predicted[side].is_none() {
                 predicted[side] = if mode == Mode::Predictive {
-                    debug.plan.map(|p| p.landing)
+                    ik.debug()[side].plan.map(|p| p.landing)
                 } else {
                     None
                 };
@@ -1151,7 +1153,7 @@ fn record(
             knee: solved.knee,
             tilt: target.tilt,
             foot_height: foot_heights[side],
-            in_swing: debug.in_swing,
+            in_swing,
             over_reach: solved.over_reach,
             predicted_landing: predicted[side],
         };

@@ -276,10 +276,10 @@ pub fn scene(g: &mut Geometry, live: &Live, layers: Layers) {
 
 /// SPEC §4 for each foot of the predictive side: only while that foot swings.
 fn prediction(g: &mut Geometry, live: &Live) {
-    let output = live.walker(PREDICTIVE).output();
+    let ik = live.walker(PREDICTIVE).ik();
     let frame = live.frame(PREDICTIVE);
-    for (foot, debug) in output.debug.iter().enumerate().take(2) {
-        if !debug.in_swing {
+    for (foot, debug) in ik.debug().iter().enumerate().take(2) {
+        if !ik.output().in_swing[foot] {
             continue;
         }
         if let Some(raw) = debug.raw_landing {

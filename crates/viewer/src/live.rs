@@ -345,7 +345,7 @@ impl Live {
         &self.last[side]
     }
 
-    /// The walker of a side (its solver output holds the debug record).
+    /// The walker of a side (its solver holds the debug record).
     #[must_use]
     pub fn walker(&self, side: usize) -> &Walker {
         &self.walkers[side]
@@ -478,18 +478,20 @@ impl Live {
                 Err(e) => self.error = Some(format!("frame refused: {e}")),
             }
         }
-        let output = self.walkers[PREDICTIVE].output();
-        let debug: [_; 2] = [output.debug[0], output.debug[1]];
-        let remaining = debug.map(|d| {
-            if d.in_swing {
-                d.predicted_duration * (1.0 - d.swing_progress)
+        let ik = self.walkers[PREDICTIVE].ik();
+        let output = ik.output();
+        let debug: [_; 2] = [ik.debug()[0], ik.debug()[1]];
+        let in_swing = [output.in_swing[0], output.in_swing[1]];
+        let remaining = [0, 1].map(|f| {
+            if in_swing[f] {
+                debug[f].predicted_duration * (1.0 - output.swing_progress[f])
             } else {
                 0.0
             }
         });
         self.phases.push((self.time(), remaining));
         for (foot, d) in debug.iter().enumerate() {
-            if !d.in_swing {
+            if !in_swing[foot] {
                 self.planned[foot].clear();
             } else if d.lifts != self.lifts[foot] {
                 self.lifts[foot] = d.lifts;

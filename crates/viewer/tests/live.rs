@@ -42,9 +42,10 @@ fn the_forecast_swing_ends_on_the_predicted_landing() {
     let mut checked = 0;
     for _ in 0..400 {
         l.step();
-        let debug = l.walker(PREDICTIVE).output().debug;
+        let ik = l.walker(PREDICTIVE).ik();
+        let (debug, output) = (ik.debug().to_vec(), *ik.output());
         for (foot, d) in debug.iter().enumerate().take(2) {
-            if d.in_swing && d.swing_progress == 0.0 {
+            if output.in_swing[foot] && output.swing_progress[foot] == 0.0 {
                 let Some(plan) = d.plan else { continue };
                 let path = l.planned(foot);
                 assert!(path.len() > 5, "{} samples", path.len());

@@ -1,5 +1,6 @@
 //! [`FootIk`]: the per-character solver, one call per frame.
 
+use alloc::boxed::Box;
 use core::fmt;
 
 use glam::{Quat, Vec3};
@@ -160,10 +161,6 @@ impl From<TerrainError> for SolveError {
 /// Every step of the last prediction of one foot, for drawing and for tests.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FootDebug {
-    /// Whether the foot is in its swing this frame.
-    pub in_swing: bool,
-    /// Swing progress in `[0, 1]` (0 in stance).
-    pub swing_progress: f32,
     /// Raw landing ankle of the last prediction, world space.
     pub raw_landing: Option<Vec3>,
     /// The landing sweeps and hits.
@@ -182,6 +179,7 @@ pub struct FootDebug {
 
 /// One frame's result.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct FrameOutput {
     /// The final targets: reactive and predictive blended.
     pub targets: IkTargets,
@@ -195,8 +193,10 @@ pub struct FrameOutput {
     pub pelvis_alpha: f32,
     /// Whether the reactive baseline traced the terrain this frame.
     pub reactive_ran: bool,
-    /// The prediction steps of every foot.
-    pub debug: [FootDebug; MAX_FEET],
+    /// Whether each foot is in its swing this frame.
+    pub in_swing: [bool; MAX_FEET],
+    /// Each foot's swing progress in `[0, 1]` (0 in stance).
+    pub swing_progress: [f32; MAX_FEET],
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -204,7 +204,6 @@ struct FootState {
     in_swing: bool,
     /// Real seconds to landing at lift-off.
     lift_remaining: f32,
-    plan: Option<SwingPlan>,
     /// Ground (sole) height under the planted foot, world space.
     ground: f32,
     ground_normal: Vec3,
@@ -221,7 +220,6 @@ impl Default for FootState {
         Self {
             in_swing: false,
             lift_remaining: 0.0,
-            plan: None,
             ground: 0.0,
             ground_normal: Vec3::Y,
             tilt: Quat::IDENTITY,
@@ -258,31 +256,43 @@ const SWING_CLEARANCE: f32 = 0.02;
 /// Call [`update`](Self::update) once per frame. It allocates nothing, and it queries the terrain
 /// only at lift-offs (a landing sweep and one profile) unless reactive IK is blended in.
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub struct FootIk {
-    feet: [FootState; MAX_FEET],
+    // What every frame reads and writes comes first, together (a crowd walks through thousands
+    // of solvers a frame; scattered fields cost a cache miss each). The plans, the reactive
+    // state and the debug record follow.
     count: usize,
-    reactive: ReactiveFootIk,
-    reactive_config: ReactiveConfig,
-    pelvis: PelvisPlan,
+    initialized: bool,
+    was_running: Option<bool>,
     idle_alpha: f32,
     transition_alpha: f32,
     slope_alpha: f32,
     transition_timer: f32,
-    was_running: Option<bool>,
-    initialized: bool,
-    queries: u64,
+    pelvis: PelvisPlan,
     /// Per-foot `foot_height_modify`, when the feet differ (a quadruped's paws and hocks).
     foot_heights: Option<[f32; MAX_FEET]>,
+    queries: u64,
+    feet: [FootState; MAX_FEET],
     output: FrameOutput,
+    /// The swing being flown, per foot (read only in a swing).
+    plans: [Option<SwingPlan>; MAX_FEET],
+    reactive: ReactiveFootIk,
+    reactive_config: ReactiveConfig,
+    /// The prediction steps of every foot: written at lift-offs and landings only, so kept on
+    /// the heap, out of the way (5.6 KB; inline, it made each solver 8.6 KB, and a crowd's frame
+    /// about a tenth slower in the crowd bench).
+    debug: Box<[FootDebug; MAX_FEET]>,
 }
 
 impl FootIk {
-    /// A solver for a character with `foot_count` feet (at most [`MAX_FEET`]).
+    /// A solver for a character with `foot_count` feet (at most [`MAX_FEET`]). Its one
+    /// allocation, the debug record, is made here (and by `clone`), never by a frame.
     #[must_use]
     pub fn new(foot_count: usize) -> Self {
         let count = foot_count.min(MAX_FEET);
         Self {
             feet: [FootState::default(); MAX_FEET],
+            plans: [None; MAX_FEET],
             count,
             reactive: ReactiveFootIk::new(count),
             reactive_config: ReactiveConfig::default(),
@@ -302,8 +312,10 @@ impl FootIk {
                 predict_alpha: [0.0; MAX_FEET],
                 pelvis_alpha: 0.0,
                 reactive_ran: false,
-                debug: [FootDebug::default(); MAX_FEET],
+                in_swing: [false; MAX_FEET],
+                swing_progress: [0.0; MAX_FEET],
             },
+            debug: Box::new([FootDebug::default(); MAX_FEET]),
         }
     }
 
@@ -391,6 +403,13 @@ impl FootIk {
     #[must_use]
     pub fn output(&self) -> &FrameOutput {
         &self.output
+    }
+
+    /// The record of every foot's last prediction (one per foot): the raw landing, the landing
+    /// sweeps, the transition points and hull, the plan or why it was rejected.
+    #[must_use]
+    pub fn debug(&self) -> &[FootDebug] {
+        &self.debug[..self.count]
     }
 
     /// Solves one frame.
@@ -512,8 +531,8 @@ impl FootIk {
             } else {
                 0.0
             };
-            self.output.debug[f].in_swing = swinging;
-            self.output.debug[f].swing_progress = foot.progress;
+            self.output.in_swing[f] = swinging;
+            self.output.swing_progress[f] = foot.progress;
         }
 
         // Predictive targets.
@@ -521,7 +540,7 @@ impl FootIk {
         for (f, t) in predictive.feet_mut().iter_mut().enumerate() {
             let fh = self.foot_height(f, config);
             let foot = &self.feet[f];
-            let (ankle, tilt) = match (&foot.plan, foot.in_swing) {
+            let (ankle, tilt) = match (&self.plans[f], foot.in_swing) {
                 (Some(plan), true) => {
                     let toe = root + rot * input.legs[f].toe;
                     plan.pose_at(raw[f], toe, root.y, foot.progress, fh)
@@ -719,7 +738,7 @@ impl FootIk {
             &mut trace,
         )
         .ok();
-        self.output.debug[foot].landing = trace;
+        self.debug[foot].landing = trace;
         found
     }
 
@@ -755,7 +774,7 @@ impl FootIk {
 
         let foot_ground = self.feet[f].ground;
         let start_normal = self.feet[f].ground_normal;
-        let debug = &mut self.output.debug[f];
+        let debug = &mut self.debug[f];
         debug.lifts += 1;
         debug.raw_landing = Some(ankle_w);
         debug.predicted_duration = r;
@@ -811,7 +830,7 @@ impl FootIk {
         match result {
             Ok(plan) => {
                 debug.plan = Some(plan);
-                foot.plan = Some(plan);
+                self.plans[f] = Some(plan);
                 foot.valid = true;
                 // The pelvis: eased over this swing to the lower of the landing and the planted
                 // feet, scaled by gait relative to the root's predicted height at landing (only
@@ -821,7 +840,7 @@ impl FootIk {
                 for (g, other) in self.feet[..self.count].iter().enumerate() {
                     if g != f {
                         // A foot still swinging lands on its planned ground.
-                        let ground = match (&other.plan, other.in_swing) {
+                        let ground = match (&self.plans[g], other.in_swing) {
                             (Some(p), true) => p.end_sole,
                             _ => other.ground,
                         };
@@ -840,7 +859,7 @@ impl FootIk {
             }
             Err(why) => {
                 debug.rejection = Some(why);
-                foot.plan = None;
+                self.plans[f] = None;
                 foot.valid = false;
             }
         }
@@ -854,7 +873,7 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) {
-        match self.feet[f].plan.take() {
+        match self.plans[f].take() {
             Some(plan) => {
                 let foot = &mut self.feet[f];
                 foot.ground = plan.end_sole;
