@@ -273,10 +273,11 @@ pub struct FootIk {
     foot_heights: Option<[f32; MAX_FEET]>,
     queries: u64,
     feet: [FootState; MAX_FEET],
-    output: FrameOutput,
+    reactive: ReactiveFootIk,
     /// The swing being flown, per foot (read only in a swing).
     plans: [Option<SwingPlan>; MAX_FEET],
-    reactive: ReactiveFootIk,
+    /// Written every frame, read by the caller.
+    output: FrameOutput,
     reactive_config: ReactiveConfig,
     /// The prediction steps of every foot: written at lift-offs and landings only, so kept on
     /// the heap, out of the way (5.6 KB; inline, it made each solver 8.6 KB, and a crowd's frame
@@ -540,8 +541,14 @@ impl FootIk {
         for (f, t) in predictive.feet_mut().iter_mut().enumerate() {
             let fh = self.foot_height(f, config);
             let foot = &self.feet[f];
-            let (ankle, tilt) = match (&self.plans[f], foot.in_swing) {
-                (Some(plan), true) => {
+            // A planted foot's plan is not read (nor its cache line brought in).
+            let plan = if foot.in_swing {
+                self.plans[f].as_ref()
+            } else {
+                None
+            };
+            let (ankle, tilt) = match plan {
+                Some(plan) => {
                     let toe = root + rot * input.legs[f].toe;
                     plan.pose_at(raw[f], toe, root.y, foot.progress, fh)
                 }
