@@ -410,73 +410,82 @@ pub(crate) fn sweep_box_tri_time(
     dir: Vec3,
     max_distance: f32,
 ) -> Option<LocalHit> {
-    let axes = [rot.x_axis, rot.y_axis, rot.z_axis];
-    let edges = [t[1] - t[0], t[2] - t[1], t[0] - t[2]];
-    let n = edges[0].cross(t[2] - t[0]);
+    // In the box's own frame the box is axis-aligned: its axes are the unit axes, an axis's
+    // half-width of the box is `half · |axis|`, and each box axis crossed with an edge is an
+    // edge's components swapped (no products of rotations on every axis).
+    let to_box = rot.transpose();
+    let p = [to_box * t[0], to_box * t[1], to_box * t[2]];
+    let d = to_box * dir;
+    let edges = [p[1] - p[0], p[2] - p[1], p[0] - p[2]];
+    let n = edges[0].cross(p[2] - p[0]);
     let scale = edges[0]
         .length_squared()
         .max(edges[1].length_squared())
         .max(half.length_squared());
-    let mut enter = f32::NEG_INFINITY;
-    let mut exit = f32::INFINITY;
-    let mut enter_axis = n;
-
-    // The face normal, the box's axes, then their crosses with the edges: in that order, one
-    // loop (a closure called 13 times was not inlined).
-    let mut candidates = [n; 13];
-    for (k, a) in axes.iter().enumerate() {
-        candidates[1 + k] = *a;
-        for (j, e) in edges.iter().enumerate() {
-            candidates[4 + 3 * k + j] = a.cross(*e);
-        }
+    // The 13 axes, four at a time (three lanes of padding, never valid): the face normal, the
+    // box's axes, then their crosses with the edges. Every axis is worked out (no early exit):
+    // the divisions of four run at once instead of one after another.
+    let mut axes = [[0.0f32; 16]; 3];
+    let mut put = |k: usize, l: Vec3| (axes[0][k], axes[1][k], axes[2][k]) = (l.x, l.y, l.z);
+    put(0, n);
+    put(1, Vec3::X);
+    put(2, Vec3::Y);
+    put(3, Vec3::Z);
+    for (j, e) in edges.iter().enumerate() {
+        put(4 + j, Vec3::new(0.0, -e.z, e.y)); // x × e
+        put(7 + j, Vec3::new(e.z, 0.0, -e.x)); // y × e
+        put(10 + j, Vec3::new(-e.y, e.x, 0.0)); // z × e
     }
-    for l in candidates {
-        let ll = l.length_squared();
+    let lane = |v: f32| Vec4::splat(v);
+    let dot =
+        |q: Vec3, (x, y, z): (Vec4, Vec4, Vec4)| lane(q.x) * x + lane(q.y) * y + lane(q.z) * z;
+    let (mut enters, mut speeds) = ([f32::NEG_INFINITY; 16], [0.0f32; 16]);
+    let (mut enter, mut exit) = (Vec4::NEG_INFINITY, Vec4::INFINITY);
+    let mut separated = BVec4A::FALSE;
+    for g in (0..16).step_by(4) {
+        let l = (
+            Vec4::from_slice(&axes[0][g..]),
+            Vec4::from_slice(&axes[1][g..]),
+            Vec4::from_slice(&axes[2][g..]),
+        );
         // Parallel edge pairs give no axis; skip them.
-        if !(ll > 1e-12 * scale * scale) {
-            continue;
-        }
-        let r = half.x * axes[0].dot(l).abs()
-            + half.y * axes[1].dot(l).abs()
-            + half.z * axes[2].dot(l).abs();
-        let p0 = t[0].dot(l);
-        let p1 = t[1].dot(l);
-        let p2 = t[2].dot(l);
+        let valid = (l.0 * l.0 + l.1 * l.1 + l.2 * l.2).cmpgt(lane(1e-12 * scale * scale));
+        let r = lane(half.x) * l.0.abs() + lane(half.y) * l.1.abs() + lane(half.z) * l.2.abs();
+        let (p0, p1, p2) = (dot(p[0], l), dot(p[1], l), dot(p[2], l));
         let lo = p0.min(p1).min(p2) - r;
         let hi = p0.max(p1).max(p2) + r;
-        let s = dir.dot(l);
-        if s == 0.0 {
-            if lo <= 0.0 && hi >= 0.0 {
-                continue;
-            }
-            return None;
-        }
-        let (a, b) = if s > 0.0 {
-            (lo / s, hi / s)
-        } else {
-            (hi / s, lo / s)
-        };
-        if a > enter {
-            enter = a;
-            enter_axis = if s > 0.0 { -l } else { l };
-        }
+        let s = dot(d, l);
+        // Not moving along the axis: overlapping throughout, or separated for good.
+        let still = s.cmpeq(Vec4::ZERO);
+        separated |= valid & still & (lo.cmpgt(Vec4::ZERO) | hi.cmplt(Vec4::ZERO));
+        let forward = s.cmpgt(Vec4::ZERO);
+        let (q0, q1) = (lo / s, hi / s);
+        let moving = valid & !still;
+        let a = Vec4::select(moving, Vec4::select(forward, q0, q1), Vec4::NEG_INFINITY);
+        let b = Vec4::select(moving, Vec4::select(forward, q1, q0), Vec4::INFINITY);
+        a.write_to_slice(&mut enters[g..]);
+        s.write_to_slice(&mut speeds[g..]);
+        enter = enter.max(a);
         exit = exit.min(b);
-        // Separated on this axis for the whole sweep, or first touching beyond the reach.
-        if !(enter <= exit && enter <= max_distance && exit >= 0.0) {
-            return None;
-        }
     }
-    if exit < 0.0 || enter > max_distance || enter > exit {
+    let (enter, exit) = (enter.max_element(), exit.min_element());
+    // Separated on an axis for the whole sweep, or first touching beyond the reach.
+    if separated.any() || exit < 0.0 || enter > max_distance || enter > exit {
         return None;
     }
-    let back_face = n.dot(dir) > 0.0;
+    // The first axis that sets the entry, facing against the motion.
+    let enter_axis = enters.iter().position(|&a| a == enter).map_or(n, |k| {
+        let l = Vec3::new(axes[0][k], axes[1][k], axes[2][k]);
+        if speeds[k] > 0.0 { -l } else { l }
+    });
+    let back_face = n.dot(d) > 0.0;
     let start_inside = enter <= 0.0;
     let toi = enter.max(0.0);
     let normal = if start_inside {
-        let n = n.normalize_or(-dir);
+        let n = (*rot * n).normalize_or(-dir);
         if n.dot(dir) > 0.0 { -n } else { n }
     } else {
-        enter_axis.normalize_or(-dir)
+        (*rot * enter_axis).normalize_or(-dir)
     };
     Some(LocalHit {
         toi,
