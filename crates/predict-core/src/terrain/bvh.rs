@@ -497,6 +497,9 @@ impl Terrain for TriangleTerrain {
                         continue;
                     }
                     let mut refloor = false;
+                    // The triangle's part of the test, worked out for the first ray over it
+                    // and shared by the rest (the same numbers as one ray at a time).
+                    let mut shared: Option<Option<super::narrow::DownTri>> = None;
                     for r in 0..k {
                         let o = origins[r];
                         // A ray meets the triangle only over its bounds, between its start and
@@ -510,7 +513,12 @@ impl Terrain for TriangleTerrain {
                         {
                             continue;
                         }
-                        if let Some((d, back)) = rays[r].test(&c, limits[r])
+                        let Some(tri_down) =
+                            *shared.get_or_insert_with(|| super::narrow::down_tri(&c))
+                        else {
+                            break; // vertical: no ray straight down meets it
+                        };
+                        if let Some((d, back)) = super::narrow::ray_down(&tri_down, o, limits[r])
                             && best[r].is_none_or(|(bd, _, _)| d < bd)
                         {
                             refloor |= o.y - limits[r] <= floor;

@@ -287,6 +287,9 @@ impl PreparedRay {
 
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<(f32, bool)> {
+        if self.down {
+            return narrow::ray_down(&narrow::down_tri(corners)?, self.origin, limit);
+        }
         narrow::ray_tri(&narrow::offset(corners, self.origin), self.dir, limit)
     }
 

@@ -522,6 +522,53 @@ pub(crate) fn contact_point(t: &Tri, rot: &Mat3, half: Vec3, center: Vec3) -> Ve
     poly.v[..poly.n].iter().copied().sum::<Vec3>() / poly.n as f32
 }
 
+/// What a straight-down ray test needs of a triangle, whatever the ray: a corner, the edges
+/// from it and the reciprocal of the footprint's doubled signed area ([`ray_down`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct DownTri {
+    c0: Vec3,
+    e1: Vec3,
+    e2: Vec3,
+    inv: f32,
+}
+
+/// The triangle's part of [`ray_down`], shared by every ray of a batch; `None` for a vertical
+/// triangle (no footprint to hit).
+#[inline]
+pub(crate) fn down_tri(t: &Tri) -> Option<DownTri> {
+    let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+    // Möller–Trumbore's determinant for the direction −Y.
+    let det = e1.z * e2.x - e1.x * e2.z;
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    Some(DownTri {
+        c0: t[0],
+        e1,
+        e2,
+        inv: 1.0 / det,
+    })
+}
+
+/// A ray straight down (−Y) from `origin` against a triangle, two-sided: Möller–Trumbore with
+/// the direction's zeros dropped, its division made once per triangle. Returns
+/// `(distance, back_face)`.
+#[inline]
+pub(crate) fn ray_down(t: &DownTri, origin: Vec3, max_distance: f32) -> Option<(f32, bool)> {
+    let s = origin - t.c0;
+    let u = (s.z * t.e2.x - s.x * t.e2.z) * t.inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let v = (s.x * t.e1.z - s.z * t.e1.x) * t.inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    // The hit is `c0 + u·e1 + v·e2`, straight below the origin.
+    let d = s.y - (u * t.e1.y + v * t.e2.y);
+    (d >= 0.0 && d <= max_distance).then_some((d, t.inv < 0.0))
+}
+
 /// Ray–triangle (Möller–Trumbore), two-sided. Returns `(distance, back_face)`.
 pub(crate) fn ray_tri(t: &Tri, dir: Vec3, max_distance: f32) -> Option<(f32, bool)> {
     let e1 = t[1] - t[0];
@@ -720,5 +767,47 @@ mod tests {
         let (_, back) = ray_tri(&floor(2.0), Vec3::Y, 5.0).unwrap();
         assert!(back);
         assert!(ray_tri(&floor(-2.0), Vec3::NEG_Y, 1.0).is_none());
+    }
+
+    #[test]
+    fn straight_down_rays_match_the_general_test() {
+        let mut r = uniform(0x9e37_79b9);
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..50_000 {
+            let t: Tri = [0, 1, 2].map(|_| Vec3::new(r(), r() * 0.5, r()));
+            let origin = Vec3::new(r(), 1.0 + r() * 0.5, r());
+            let reach = 1.0 + r() * 0.6;
+            let general = ray_tri(&offset(&t, origin), Vec3::NEG_Y, reach);
+            let down = down_tri(&t).and_then(|d| ray_down(&d, origin, reach));
+            match (general, down) {
+                (Some((a, back_a)), Some((b, back_b))) => {
+                    assert!((a - b).abs() < 1e-5, "{a} vs {b} for {t:?} from {origin}");
+                    assert_eq!(back_a, back_b);
+                    hits += 1;
+                }
+                (None, None) => misses += 1,
+                (a, b) => {
+                    // Only on an edge or at the reach, where rounding decides.
+                    let d = a.or(b).unwrap().0;
+                    let near_reach = (d - reach).abs() < 1e-5 || d.abs() < 1e-5;
+                    let (lo, hi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+                    let on_edge = (0..3).any(|i| {
+                        let (p, q) = (t[i], t[(i + 1) % 3]);
+                        let e = (q.x - p.x, q.z - p.z);
+                        let w = (origin.x - p.x, origin.z - p.z);
+                        let len = (e.0 * e.0 + e.1 * e.1).sqrt();
+                        (e.0 * w.1 - e.1 * w.0).abs() < 1e-5 * len.max(1e-6)
+                    });
+                    assert!(
+                        near_reach || on_edge || lo.x == hi.x || lo.z == hi.z,
+                        "{a:?} vs {b:?} for {t:?} from {origin}"
+                    );
+                }
+            }
+        }
+        assert!(
+            hits > 1_000 && misses > 1_000,
+            "{hits} hits, {misses} misses"
+        );
     }
 }
