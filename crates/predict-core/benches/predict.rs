@@ -200,6 +200,36 @@ fn step(
     black_box(w.ik.update(&input, terrain, config).unwrap());
 }
 
+/// One frame's input to a walker's solver, sampled beforehand: the predict benches time
+/// `FootIk::update` alone, as an engine calls it with the pose its animation already made.
+struct Sampled<'a> {
+    clips: [&'a Clip; 1],
+    times: [f32; 1],
+    legs: [LegPose; 2],
+    root: Vec3,
+    dt: f32,
+}
+
+impl<'a> Sampled<'a> {
+    /// What [`step`] would give `w`'s solver at time `t`.
+    fn new(w: &Walker, clip: &'a Clip, t: f32, dt: f32) -> Self {
+        let clip_t = (t + w.offset) % CYCLE;
+        let mut root = w.start + Vec3::Z * (SPEED * t);
+        root.y = (w.ground)(root.x, root.z);
+        Self {
+            clips: [clip],
+            times: [clip_t],
+            legs: pose(clip, clip_t),
+            root,
+            dt,
+        }
+    }
+
+    fn input(&self) -> FrameInput<'_> {
+        frame_input(&self.clips, &self.times, &self.legs, self.root, self.dt)
+    }
+}
+
 /// A walker from `start` on `ground`, stepped to the frame before the left foot's second
 /// lift-off (t = 1.1 s), and the time of that lift-off.
 fn before_lift(
@@ -273,22 +303,42 @@ fn benches(c: &mut Criterion) {
         dt,
     );
 
+    // Each routine returns the solver it stepped, so that dropping it is not timed.
     let mut g = c.benchmark_group("predict");
+    let lift = Sampled::new(&w, &clip, t_lift, dt);
+    let lift_stairs = Sampled::new(&on_stairs, &clip, t_stairs, dt);
+    for (before, input, terrain) in [
+        (&w.ik, &lift, &terrain),
+        (&on_stairs.ik, &lift_stairs, &stair_terrain),
+    ] {
+        let mut check = before.clone();
+        check.update(&input.input(), terrain, &config).unwrap();
+        assert!(
+            check.prediction_queries() > before.prediction_queries(),
+            "the sampled input must be the lift-off"
+        );
+    }
     g.bench_function("lift_event", |b| {
         b.iter_batched(
-            || Walker {
-                ik: w.ik.clone(),
-                ..w
+            || w.ik.clone(),
+            |mut ik| {
+                black_box(ik.update(&lift.input(), &terrain, &config).unwrap());
+                ik
             },
-            |mut x| step(&mut x, &clip, &terrain, &config, t_lift, dt),
             BatchSize::SmallInput,
         )
     });
     // The lift-off onto the first treads of a staircase (big level faces).
     g.bench_function("lift_event_stairs", |b| {
         b.iter_batched(
-            || on_stairs.clone(),
-            |mut x| step(&mut x, &clip, &stair_terrain, &config, t_stairs, dt),
+            || on_stairs.ik.clone(),
+            |mut ik| {
+                black_box(
+                    ik.update(&lift_stairs.input(), &stair_terrain, &config)
+                        .unwrap(),
+                );
+                ik
+            },
             BatchSize::SmallInput,
         )
     });
@@ -300,11 +350,11 @@ fn benches(c: &mut Criterion) {
     };
     g.bench_function("lift_event_without_transitions", |b| {
         b.iter_batched(
-            || Walker {
-                ik: w.ik.clone(),
-                ..w
+            || w.ik.clone(),
+            |mut ik| {
+                black_box(ik.update(&lift.input(), &terrain, &flat_config).unwrap());
+                ik
             },
-            |mut x| step(&mut x, &clip, &terrain, &flat_config, t_lift, dt),
             BatchSize::SmallInput,
         )
     });
@@ -315,8 +365,14 @@ fn benches(c: &mut Criterion) {
     };
     let t_mid = t_lift + 0.2;
     step(&mut mid, &clip, &terrain, &config, t_mid, dt);
+    let frame = Sampled::new(&mid, &clip, t_mid, dt);
     g.bench_function("frame", |b| {
-        b.iter(|| step(&mut mid, &clip, &terrain, &config, t_mid, dt))
+        b.iter(|| {
+            mid.ik
+                .update(black_box(&frame.input()), &terrain, &config)
+                .unwrap();
+            black_box(mid.ik.output());
+        })
     });
     g.finish();
 
