@@ -1,7 +1,9 @@
 //! Exact narrow phases: one box or ray against one triangle.
 //!
 //! Every function works in coordinates relative to the query's origin (the box centre or ray
-//! origin), so that terrain far from the world origin (1e5 m) keeps sub-millimetre precision.
+//! origin), so that terrain far from the world origin (1e5 m) keeps sub-millimetre precision;
+//! the straight-down ray test ([`ray_down`]) takes world corners but only ever subtracts them
+//! from one another and from the origin, to the same effect.
 //! A single triangle kilometres across is another matter: the separating-axis test projects its
 //! far corners, and single precision then costs it some of that; such ground is better split.
 
