@@ -158,7 +158,8 @@ impl From<TerrainError> for SolveError {
     }
 }
 
-/// Every step of the last prediction of one foot, for drawing and for tests.
+/// Every step of the last prediction of one foot, for drawing and for tests: read through
+/// [`FootIk::debug`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FootDebug {
     /// Raw landing ankle of the last prediction, world space.
@@ -179,7 +180,6 @@ pub struct FootDebug {
 
 /// One frame's result.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C)]
 pub struct FrameOutput {
     /// The final targets: reactive and predictive blended.
     pub targets: IkTargets,
