@@ -193,9 +193,9 @@ pub struct FrameOutput {
     pub pelvis_alpha: f32,
     /// Whether the reactive baseline traced the terrain this frame.
     pub reactive_ran: bool,
-    /// Whether each foot is in its swing this frame.
+    /// Whether each foot is in its swing this frame (the first `foot_count` entries).
     pub in_swing: [bool; MAX_FEET],
-    /// Each foot's swing progress in `[0, 1]` (0 in stance).
+    /// Each foot's swing progress in `[0, 1]` (0 in stance; the first `foot_count` entries).
     pub swing_progress: [f32; MAX_FEET],
 }
 
@@ -258,9 +258,10 @@ const SWING_CLEARANCE: f32 = 0.02;
 #[derive(Clone, Debug)]
 #[repr(C)]
 pub struct FootIk {
-    // What every frame reads and writes comes first, together (a crowd walks through thousands
-    // of solvers a frame; scattered fields cost a cache miss each). The plans, the reactive
-    // state and the debug record follow.
+    // What every frame reads comes first, together (a crowd walks through thousands of solvers
+    // a frame; scattered fields cost a cache miss each): flags, weights, feet, reactive state.
+    // Then the plans (read only by a swinging foot), the output (only written), the reactive
+    // configuration, and the debug record on the heap.
     count: usize,
     initialized: bool,
     was_running: Option<bool>,
@@ -280,8 +281,8 @@ pub struct FootIk {
     output: FrameOutput,
     reactive_config: ReactiveConfig,
     /// The prediction steps of every foot: written at lift-offs and landings only, so kept on
-    /// the heap, out of the way (5.6 KB; inline, it made each solver 8.6 KB, and a crowd's frame
-    /// about a tenth slower in the crowd bench).
+    /// the heap, out of the way (5.6 KB; inline, it made each solver 8.6 KB instead of 2.8 KB,
+    /// and a crowd's frame slower).
     debug: Box<[FootDebug; MAX_FEET]>,
 }
 
