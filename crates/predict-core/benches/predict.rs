@@ -190,14 +190,8 @@ fn step(
     t: f32,
     dt: f32,
 ) {
-    let clip_t = (t + w.offset) % CYCLE;
-    let times = [clip_t];
-    let legs = pose(clip, clip_t);
-    let mut root = w.start + Vec3::Z * (SPEED * t);
-    root.y = (w.ground)(root.x, root.z);
-    let clips = [clip];
-    let input = frame_input(&clips, &times, &legs, root, dt);
-    black_box(w.ik.update(&input, terrain, config).unwrap());
+    let input = Sampled::new(w, clip, t, dt);
+    black_box(w.ik.update(&input.input(), terrain, config).unwrap());
 }
 
 /// One frame's input to a walker's solver, sampled beforehand: the predict benches time
@@ -211,7 +205,7 @@ struct Sampled<'a> {
 }
 
 impl<'a> Sampled<'a> {
-    /// What [`step`] would give `w`'s solver at time `t`.
+    /// `w`'s input at time `t` (what [`step`] gives its solver).
     fn new(w: &Walker, clip: &'a Clip, t: f32, dt: f32) -> Self {
         let clip_t = (t + w.offset) % CYCLE;
         let mut root = w.start + Vec3::Z * (SPEED * t);
