@@ -8,8 +8,10 @@ use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
 use super::{MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, Terrain, TerrainError};
 
-/// One BVH node: 32 bytes. `count == 0`: inner node with children at `first` and `first + 1`;
-/// otherwise a leaf holding triangles `first .. first + count`.
+/// One BVH node: 32 bytes. `count == 0`: inner node whose children (two to four) fill quad
+/// `first` from its first slot; [`EMPTY`]: an unused slot; otherwise a leaf holding triangles
+/// `first .. first + count`. (A build first makes a binary tree of these, children at `first`
+/// and `first + 1`, which [`widen`] then collapses into quads.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
 pub(crate) struct Node {
@@ -19,10 +21,35 @@ pub(crate) struct Node {
     pub(crate) count: u32,
 }
 
-/// Two sibling nodes in one 64-byte cache line. The root sits alone in the first pair.
+/// The children of one inner node of the 4-wide tree, side by side: 128 bytes, two cache
+/// lines. A traversal reads all of a node's children's bounds together and waits on half as many
+/// dependent node reads as in a binary tree. The root sits alone in the first quad.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub(crate) struct Pair([Node; 2]);
+pub(crate) struct Quad([Node; 4]);
+
+/// `count` of a quad's unused slot.
+const EMPTY: u32 = u32::MAX;
+
+/// An unused slot: empty bounds (no overlap test meets them) and [`EMPTY`].
+const EMPTY_NODE: Node = Node {
+    min: Vec3::INFINITY,
+    first: 0,
+    max: Vec3::NEG_INFINITY,
+    count: EMPTY,
+};
+
+/// Sorts a handful of `(node, key)` entries by key, ascending, keeping equal keys in order.
+#[inline]
+fn sort_by_key(v: &mut [(u32, f32)]) {
+    for i in 1..v.len() {
+        let mut j = i;
+        while j > 0 && v[j - 1].1 > v[j].1 {
+            v.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+}
 
 /// Entries kept on the stack before the traversal spills to the heap. Trees deeper than this
 /// (only degenerate ones) still traverse correctly; they allocate.
@@ -73,13 +100,13 @@ impl<T: Copy + Default> Stack<T> {
 /// [`triangles`](Self::triangles), not to the input order. Degenerate (zero-area) triangles are
 /// dropped and counted ([`skipped_degenerate`](Self::skipped_degenerate)).
 ///
-/// Memory: 32 bytes per BVH node, about one node per two triangles with leaves of up to 8.
+/// Memory: a 4-wide BVH, 128 bytes per inner node (its children), leaves of up to 8 triangles.
 #[derive(Clone, Debug)]
 pub struct TriangleTerrain {
     mesh: Mesh,
-    /// Node `i` is `nodes[i / 2].0[i % 2]`; node 0 is the root, node 1 unused padding, so every
-    /// sibling pair shares a cache line.
-    nodes: Vec<Pair>,
+    /// Node `i` is `nodes[i / 4].0[i % 4]`; node 0 is the root (the rest of the first quad is
+    /// unused), and an inner node's children share one quad.
+    nodes: Vec<Quad>,
     node_count: usize,
     depth: usize,
     skipped: usize,
@@ -217,12 +244,10 @@ impl TriangleTerrain {
     }
 
     fn from_nodes(nodes: Vec<Node>, mesh: Mesh, skipped: usize) -> Self {
-        let depth = tree_depth(&nodes);
-        let node_count = nodes.len() - 1;
-        let pairs = nodes.chunks_exact(2).map(|c| Pair([c[0], c[1]])).collect();
+        let (quads, node_count, depth) = widen(&nodes);
         Self {
             mesh,
-            nodes: pairs,
+            nodes: quads,
             node_count,
             depth,
             skipped,
@@ -231,7 +256,19 @@ impl TriangleTerrain {
 
     #[inline]
     fn node(&self, i: u32) -> &Node {
-        &self.nodes[(i >> 1) as usize].0[(i & 1) as usize]
+        &self.nodes[(i >> 2) as usize].0[(i & 3) as usize]
+    }
+
+    /// The children of inner node `node`, with their node indices, in slot order.
+    #[inline]
+    fn children(&self, node: &Node) -> impl DoubleEndedIterator<Item = (u32, &Node)> {
+        let base = node.first << 2;
+        let quad = &self.nodes[node.first as usize].0;
+        let n = quad.iter().take_while(|c| c.count != EMPTY).count();
+        quad[..n]
+            .iter()
+            .enumerate()
+            .map(move |(k, c)| (base + k as u32, c))
     }
 
     /// The vertices, world space.
@@ -276,7 +313,7 @@ impl TriangleTerrain {
     /// Bytes the BVH takes beyond the vertex and index data.
     #[must_use]
     pub fn bvh_bytes(&self) -> usize {
-        self.nodes.len() * core::mem::size_of::<Pair>()
+        self.nodes.len() * core::mem::size_of::<Quad>()
     }
 
     /// The world-space bounds `(min, max)` of all triangles, or `None` when empty.
@@ -317,22 +354,19 @@ impl TriangleTerrain {
                 leaf(self.leaf(node), &mut limit);
                 continue;
             }
-            let (a, b) = (node.first, node.first + 1);
-            let ta = enter(self.node(a), limit);
-            let tb = enter(self.node(b), limit);
-            // Push the farther child first so the nearer one is visited first.
-            match (ta, tb) {
-                (Some(ta), Some(tb)) if ta <= tb => {
-                    stack.push((b, tb));
-                    stack.push((a, ta));
+            // Push the farther children first so the nearest is visited first (of equal
+            // entries, the first in slot order).
+            let mut hits = [(0u32, 0.0f32); 4];
+            let mut h = 0;
+            for (c, child) in self.children(node).rev() {
+                if let Some(t) = enter(child, limit) {
+                    hits[h] = (c, -t);
+                    h += 1;
                 }
-                (Some(ta), Some(tb)) => {
-                    stack.push((a, ta));
-                    stack.push((b, tb));
-                }
-                (Some(ta), None) => stack.push((a, ta)),
-                (None, Some(tb)) => stack.push((b, tb)),
-                (None, None) => {}
+            }
+            sort_by_key(&mut hits[..h]);
+            for &(c, t) in &hits[..h] {
+                stack.push((c, -t));
             }
         }
     }
@@ -349,14 +383,7 @@ impl TriangleTerrain {
 fn relayout(old: &[Node], prims: &[u32], mesh: Mesh) -> (Vec<Node>, Mesh) {
     let mut nodes = Vec::with_capacity(old.len() + 1);
     let mut triangles = Vec::with_capacity(mesh.triangles.len());
-    // The root, then a padding node so that every sibling pair starts at an even index.
     nodes.push(old[0]);
-    nodes.push(Node {
-        min: Vec3::ZERO,
-        first: 0,
-        max: Vec3::ZERO,
-        count: 0,
-    });
     // (old index, new index), left child popped first.
     let mut stack = alloc::vec![(0usize, 0usize)];
     while let Some((o, k)) = stack.pop() {
@@ -400,21 +427,51 @@ fn relayout(old: &[Node], prims: &[u32], mesh: Mesh) -> (Vec<Node>, Mesh) {
     )
 }
 
-fn tree_depth(nodes: &[Node]) -> usize {
-    if nodes.is_empty() {
-        return 0;
-    }
-    let mut max = 0;
-    let mut stack = alloc::vec![(0usize, 1usize)];
-    while let Some((i, d)) = stack.pop() {
-        max = max.max(d);
-        let n = nodes[i];
-        if n.count == 0 {
-            stack.push((n.first as usize, d + 1));
-            stack.push((n.first as usize + 1, d + 1));
+/// Collapses a binary tree (node 0 the root, an inner node's children at `first` and
+/// `first + 1`, as [`relayout`] leaves it) into quads: each inner node takes up to four of its
+/// descendants as children, opening its largest inner child (by surface area) until it has four
+/// or only leaves. Returns the quads (in depth-first order), the number of nodes and the depth.
+fn widen(bin: &[Node]) -> (Vec<Quad>, usize, usize) {
+    let area = |n: &Node| {
+        let d = n.max - n.min;
+        d.x * d.y + d.y * d.z + d.z * d.x
+    };
+    let mut quads = alloc::vec![Quad([EMPTY_NODE; 4])];
+    let (mut count, mut depth) = (0, 0);
+    // (binary node, where it goes as quad · 4 + slot, its depth)
+    let mut stack = alloc::vec![(0usize, 0usize, 1usize)];
+    while let Some((b, at, d)) = stack.pop() {
+        count += 1;
+        depth = depth.max(d);
+        let n = bin[b];
+        if n.count > 0 {
+            quads[at / 4].0[at % 4] = n;
+            continue;
+        }
+        let mut kids = [n.first as usize, n.first as usize + 1, 0, 0];
+        let mut k = 2;
+        while k < 4 {
+            let open = (0..k)
+                .filter(|&i| bin[kids[i]].count == 0)
+                .max_by(|&i, &j| area(&bin[kids[i]]).total_cmp(&area(&bin[kids[j]])));
+            let Some(i) = open else { break };
+            let c = bin[kids[i]];
+            kids[i] = c.first as usize;
+            kids[k] = c.first as usize + 1;
+            k += 1;
+        }
+        let q = quads.len();
+        quads.push(Quad([EMPTY_NODE; 4]));
+        quads[at / 4].0[at % 4] = Node {
+            first: q as u32,
+            ..n
+        };
+        // The first child's subtree is laid out first.
+        for (slot, &c) in kids[..k].iter().enumerate().rev() {
+            stack.push((c, q * 4 + slot, d + 1));
         }
     }
-    max
+    (quads, count, depth)
 }
 
 impl Terrain for TriangleTerrain {
@@ -532,14 +589,19 @@ impl Terrain for TriangleTerrain {
                 }
                 continue;
             }
-            let (a, b) = (node.first, node.first + 1);
-            let (na, nb) = (self.node(a), self.node(b));
-            // Rays going down meet higher nodes first: push the lower one first.
-            let (first, second) = if na.max.y >= nb.max.y { (b, a) } else { (a, b) };
-            for c in [first, second] {
-                if visit(self.node(c), floor) {
-                    stack.push(c);
+            // Rays going down meet higher nodes first: push the lower ones first (of equal
+            // heights, the first in slot order is visited first).
+            let mut kids = [(0u32, 0.0f32); 4];
+            let mut h = 0;
+            for (c, child) in self.children(node).rev() {
+                if visit(child, floor) {
+                    kids[h] = (c, child.max.y);
+                    h += 1;
                 }
+            }
+            sort_by_key(&mut kids[..h]);
+            for &(c, _) in &kids[..h] {
+                stack.push(c);
             }
         }
         for r in 0..k {
@@ -715,11 +777,11 @@ impl TriangleTerrain {
             let (cw, ew) = (c.x * az.x + c.z * az.z, e.x * az.x.abs() + e.z * az.z.abs());
             cu - eu <= lx.1 && cu + eu >= lx.0 && cw - ew <= lz.1 && cw + ew >= lz.0
         };
-        let mut stack: Stack<(u32, u32)> = Stack::new();
+        let mut stack: Stack<u32> = Stack::new();
         if visit(self.node(0), floor) {
-            stack.push((0, 0));
+            stack.push(0);
         }
-        while let Some((i, _)) = stack.pop() {
+        while let Some(i) = stack.pop() {
             let node = self.node(i);
             if node.max.y < floor - 1e-4 {
                 continue; // the floor rose since this node was pushed
@@ -827,22 +889,19 @@ impl TriangleTerrain {
                 }
                 continue;
             }
-            let (a, b) = (node.first, node.first + 1);
-            let (na, nb) = (self.node(a), self.node(b));
-            let (va, vb) = (visit(na, floor), visit(nb, floor));
-            // Downward sweeps meet higher nodes first: push the lower one first.
-            match (va, vb) {
-                (true, true) if na.max.y >= nb.max.y => {
-                    stack.push((b, 0));
-                    stack.push((a, 0));
+            // Downward sweeps meet higher nodes first: push the lower ones first (of equal
+            // heights, the first in slot order is visited first).
+            let mut kids = [(0u32, 0.0f32); 4];
+            let mut h = 0;
+            for (c, child) in self.children(node).rev() {
+                if visit(child, floor) {
+                    kids[h] = (c, child.max.y);
+                    h += 1;
                 }
-                (true, true) => {
-                    stack.push((a, 0));
-                    stack.push((b, 0));
-                }
-                (true, false) => stack.push((a, 0)),
-                (false, true) => stack.push((b, 0)),
-                (false, false) => {}
+            }
+            sort_by_key(&mut kids[..h]);
+            for &(c, _) in &kids[..h] {
+                stack.push(c);
             }
         }
         Ok(Some(ProfileSearch {
@@ -852,5 +911,73 @@ impl TriangleTerrain {
             az,
             half,
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bumpy `n` × `n` grid of quads, two triangles each.
+    fn grid(n: usize) -> TriangleTerrain {
+        let h = |i: usize, j: usize| ((i * 7 + j * 3) % 5) as f32 * 0.1;
+        let mut v = Vec::new();
+        for i in 0..=n {
+            for j in 0..=n {
+                v.push(Vec3::new(i as f32 * 0.5, h(i, j), j as f32 * 0.5));
+            }
+        }
+        let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
+        let mut t = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+                t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+            }
+        }
+        TriangleTerrain::new(v, t).unwrap()
+    }
+
+    /// Every triangle hangs under exactly one leaf; every node's bounds hold what is under it;
+    /// children fill a quad from its first slot; the node count and depth are the tree's.
+    #[test]
+    fn the_wide_tree_covers_every_triangle_once_within_its_bounds() {
+        for n in [1, 2, 3, 9, 40] {
+            let terrain = grid(n);
+            let tris = terrain.triangles().len();
+            let mut seen = alloc::vec![0u32; tris];
+            let (mut nodes, mut depth) = (0, 0);
+            // (node, its depth): bounds of what is under it must lie within the node's.
+            let mut stack = alloc::vec![(*terrain.node(0), 1usize)];
+            while let Some((node, d)) = stack.pop() {
+                nodes += 1;
+                depth = depth.max(d);
+                assert_ne!(node.count, EMPTY);
+                let inside = |p: Vec3| p.cmpge(node.min).all() && p.cmple(node.max).all();
+                if node.count > 0 {
+                    assert!(node.count <= 8, "leaf of {}", node.count);
+                    for tri in node.first..node.first + node.count {
+                        seen[tri as usize] += 1;
+                        assert!(terrain.triangle(tri as usize).into_iter().all(inside));
+                    }
+                    continue;
+                }
+                let quad = &terrain.nodes[node.first as usize].0;
+                let used = quad.iter().take_while(|c| c.count != EMPTY).count();
+                assert!(used >= 2, "an inner node with {used} children");
+                assert!(quad[used..].iter().all(|c| c.count == EMPTY));
+                for c in &quad[..used] {
+                    assert!(inside(c.min) && inside(c.max));
+                    stack.push((*c, d + 1));
+                }
+            }
+            assert!(
+                seen.iter().all(|&s| s == 1),
+                "grid {n}: a triangle twice or never"
+            );
+            assert_eq!((nodes, depth), (terrain.node_count(), terrain.depth()));
+            // The root's quad holds it alone.
+            assert!(terrain.nodes[0].0[1..].iter().all(|c| c.count == EMPTY));
+        }
     }
 }
