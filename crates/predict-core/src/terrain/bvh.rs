@@ -629,7 +629,8 @@ impl Terrain for TriangleTerrain {
         } = search;
         let origin = query.start;
         for i in 0..query.count {
-            if let Some((pending, tri)) = best[i] {
+            if let Some(Pending { toi, inside, tri }) = best[i] {
+                let pending = super::narrow::LocalHit::pending(toi, inside, half.y);
                 // The contact of the hit kept: the full narrow phase, bounded by its time.
                 let local = super::narrow::to_box_frame(
                     &super::narrow::offset(&self.mesh.triangle(tri as usize), origin),
@@ -664,13 +665,13 @@ impl Terrain for TriangleTerrain {
             return Ok(());
         };
         for (o, b) in out.iter_mut().zip(&search.best).take(query.count) {
-            *o = b.map(|(pending, tri)| {
+            *o = b.map(|Pending { toi, inside, tri }| {
                 // Only the face's side is left to find: a box moving down meets a back face
                 // where the triangle faces down.
                 let down = super::narrow::face_normal(&self.mesh.triangle(tri as usize)).y < 0.0;
                 ProfileHit {
-                    time_of_impact: pending.toi,
-                    status: if pending.start_inside {
+                    time_of_impact: toi,
+                    status: if inside {
                         HitStatus::StartInside
                     } else if down {
                         HitStatus::BackFace
@@ -685,10 +686,18 @@ impl Terrain for TriangleTerrain {
     }
 }
 
+/// A box's first contact by its time alone: whether the box started inside, and the triangle.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    toi: f32,
+    inside: bool,
+    tri: u32,
+}
+
 /// What the profile's search leaves: each box's hit by its time alone, and the boxes' shared
 /// frame (yaw axes, half extents) with each box's offset in it from the query's start.
 struct ProfileSearch {
-    best: [Option<(super::narrow::LocalHit, u32)>; MAX_PROFILE_SAMPLES],
+    best: [Option<Pending>; MAX_PROFILE_SAMPLES],
     offsets: [Vec3; MAX_PROFILE_SAMPLES],
     ax: Vec3,
     az: Vec3,
@@ -750,8 +759,7 @@ impl TriangleTerrain {
             (lmin.z - half.z - 1e-4, lmax.z + half.z + 1e-4),
         );
         let mut limits = [query.max_distance; MAX_PROFILE_SAMPLES];
-        let mut best: [Option<(super::narrow::LocalHit, u32)>; MAX_PROFILE_SAMPLES] =
-            [None; MAX_PROFILE_SAMPLES];
+        let mut best: [Option<Pending>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
         // Lowest height any box can still improve on; nodes wholly below it are skipped.
         let floor_of = |limits: &[f32; MAX_PROFILE_SAMPLES]| {
             (0..n)
@@ -873,14 +881,15 @@ impl TriangleTerrain {
                         }
                         if let Some((toi, inside)) =
                             super::narrow::sweep_down_toi(&t, half, limits[b])
-                            && best[b].is_none_or(|(old, _)| toi < old.toi)
+                            && best[b].is_none_or(|old| toi < old.toi)
                         {
                             refloor |= bottoms[b] - limits[b] <= floor;
                             limits[b] = toi;
-                            best[b] = Some((
-                                super::narrow::LocalHit::pending(toi, inside, half.y),
-                                tri as u32,
-                            ));
+                            best[b] = Some(Pending {
+                                toi,
+                                inside,
+                                tri: tri as u32,
+                            });
                         }
                     }
                     if refloor {
