@@ -259,6 +259,30 @@ impl TriangleTerrain {
         &self.nodes[(i >> 2) as usize].0[(i & 3) as usize]
     }
 
+    /// Pushes the children of inner node `node` that `visit` keeps, the lowest first, so that
+    /// the highest (what a downward query meets first) is popped first; of equal heights, the
+    /// first in slot order.
+    #[inline]
+    fn push_highest_last(
+        &self,
+        node: &Node,
+        visit: impl Fn(&Node) -> bool,
+        stack: &mut Stack<u32>,
+    ) {
+        let mut kids = [(0u32, 0.0f32); 4];
+        let mut h = 0;
+        for (c, child) in self.children(node).rev() {
+            if visit(child) {
+                kids[h] = (c, child.max.y);
+                h += 1;
+            }
+        }
+        sort_by_key(&mut kids[..h]);
+        for &(c, _) in &kids[..h] {
+            stack.push(c);
+        }
+    }
+
     /// The children of inner node `node`, with their node indices, in slot order.
     #[inline]
     fn children(&self, node: &Node) -> impl DoubleEndedIterator<Item = (u32, &Node)> {
@@ -589,20 +613,8 @@ impl Terrain for TriangleTerrain {
                 }
                 continue;
             }
-            // Rays going down meet higher nodes first: push the lower ones first (of equal
-            // heights, the first in slot order is visited first).
-            let mut kids = [(0u32, 0.0f32); 4];
-            let mut h = 0;
-            for (c, child) in self.children(node).rev() {
-                if visit(child, floor) {
-                    kids[h] = (c, child.max.y);
-                    h += 1;
-                }
-            }
-            sort_by_key(&mut kids[..h]);
-            for &(c, _) in &kids[..h] {
-                stack.push(c);
-            }
+            // Rays going down meet higher nodes first.
+            self.push_highest_last(node, |child| visit(child, floor), &mut stack);
         }
         for r in 0..k {
             out[r] = best[r].map(|(d, back, tri)| rays[r].hit(&self.mesh, d, back, tri));
@@ -898,20 +910,8 @@ impl TriangleTerrain {
                 }
                 continue;
             }
-            // Downward sweeps meet higher nodes first: push the lower ones first (of equal
-            // heights, the first in slot order is visited first).
-            let mut kids = [(0u32, 0.0f32); 4];
-            let mut h = 0;
-            for (c, child) in self.children(node).rev() {
-                if visit(child, floor) {
-                    kids[h] = (c, child.max.y);
-                    h += 1;
-                }
-            }
-            sort_by_key(&mut kids[..h]);
-            for &(c, _) in &kids[..h] {
-                stack.push(c);
-            }
+            // Downward sweeps meet higher nodes first.
+            self.push_highest_last(node, |child| visit(child, floor), &mut stack);
         }
         Ok(Some(ProfileSearch {
             best,
