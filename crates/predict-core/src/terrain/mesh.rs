@@ -114,6 +114,12 @@ impl PreparedSweep {
             let t1 = (-lo.y).min(limit);
             return (t0 <= t1).then_some(t0);
         }
+        // Outside the swept bounds within `limit`: no entry (a cheaper reject than the slabs,
+        // and the common one for a wide node's children off the path).
+        let reach = self.dir * limit;
+        if lo.cmpgt(reach.max(Vec3::ZERO)).any() || hi.cmplt(reach.min(Vec3::ZERO)).any() {
+            return None;
+        }
         slab(lo, hi, self.dir, self.inv_dir, limit)
     }
 
