@@ -80,9 +80,7 @@ fn foot_ik_update_never_allocates() {
             moving: true,
         };
         let out = ik.update(&input, &terrain, &config).unwrap();
-        lifts += (0..2)
-            .filter(|&f| out.in_swing[f] && out.swing_progress[f] == 0.0)
-            .count();
+        lifts += (0..2).filter(|&f| out.lifted_off(f)).count();
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(lifts >= 10, "the walk should lift feet: {lifts}");

@@ -113,7 +113,7 @@ fn landing_is_sweep_hit_plus_foot_height_and_reached_on_time() {
         let (out, debug) = (ik.output(), ik.debug());
         for f in 0..2 {
             let d = &debug[f];
-            if out.in_swing[f] && out.swing_progress[f] == 0.0 {
+            if out.lifted_off(f) {
                 if let (Some(plan), Some(hit)) = (d.plan, d.landing.hit) {
                     if hit.status == HitStatus::Clear
                         && hit.normal.y > 0.999
@@ -159,7 +159,7 @@ fn landings_agree_at_30_60_and_144_hz() {
             let (out, debug) = (ik.output(), ik.debug());
             for f in 0..2 {
                 let d = &debug[f];
-                if out.in_swing[f] && out.swing_progress[f] == 0.0 {
+                if out.lifted_off(f) {
                     if let Some(p) = d.plan {
                         v[f].push(p.landing);
                     }
@@ -212,7 +212,7 @@ fn rejections_never_jump() {
         walk_frames(&terrain, 60, 6.0, &config, |k, ik| {
             let (out, debug) = (ik.output(), ik.debug());
             rejections += (0..2)
-                .filter(|&f| out.in_swing[f] && out.swing_progress[f] == 0.0)
+                .filter(|&f| out.lifted_off(f))
                 .filter(|&f| debug[f].rejection.is_some())
                 .count();
             let offs = [0, 1].map(|f| out.targets.feet()[f].offset_world);
@@ -252,7 +252,7 @@ fn rejection_reasons_name_the_obstacle() {
         let (out, debug) = (ik.output(), ik.debug());
         for (f, d) in debug.iter().enumerate() {
             if let Some(r) = d.rejection {
-                if out.in_swing[f] && out.swing_progress[f] == 0.0 {
+                if out.lifted_off(f) {
                     seen.push(r);
                 }
             }
@@ -359,7 +359,7 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         assert_eq!(out.targets.feet().len(), 4);
         for f in 0..4 {
             let d = &ik.debug()[f];
-            if out.in_swing[f] && out.swing_progress[f] == 0.0 && d.plan.is_some() {
+            if out.lifted_off(f) && d.plan.is_some() {
                 plans[f] += 1;
             }
             assert!(out.targets.feet()[f].ankle_world.is_finite());

@@ -109,7 +109,7 @@ proptest! {
             for f in 0..2 {
                 let d = &ik.debug()[f];
                 let Some(plan) = d.plan else { continue };
-                if !(out.in_swing[f] && out.swing_progress[f] == 0.0) {
+                if !out.lifted_off(f) {
                     continue;
                 }
                 swings += 1;

@@ -45,7 +45,7 @@ fn the_forecast_swing_ends_on_the_predicted_landing() {
         let ik = l.walker(PREDICTIVE).ik();
         let (debug, output) = (ik.debug().to_vec(), *ik.output());
         for (foot, d) in debug.iter().enumerate().take(2) {
-            if output.in_swing[foot] && output.swing_progress[foot] == 0.0 {
+            if output.lifted_off(foot) {
                 let Some(plan) = d.plan else { continue };
                 let path = l.planned(foot);
                 assert!(path.len() > 5, "{} samples", path.len());

@@ -199,6 +199,15 @@ pub struct FrameOutput {
     pub swing_progress: [f32; MAX_FEET],
 }
 
+impl FrameOutput {
+    /// Whether foot `foot` lifted off this frame (its swing began: in the swing, no progress
+    /// yet), the frame its prediction was made. `false` for a foot past the solver's count.
+    #[must_use]
+    pub fn lifted_off(&self, foot: usize) -> bool {
+        foot < MAX_FEET && self.in_swing[foot] && self.swing_progress[foot] == 0.0
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 struct FootState {
     in_swing: bool,
