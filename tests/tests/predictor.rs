@@ -6,7 +6,8 @@ use predict_core::config::PredictConfig;
 use predict_core::curve::{Key, Vec3Curve};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::phase::{FootSwing, PhaseCurves};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, Rejection};
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, FrameOutput, LegPose, Rejection};
+use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
 use predict_core::terrain::{HitStatus, TriangleTerrain};
 use predict_eval::gait;
 use predict_eval::scenes;
@@ -18,6 +19,18 @@ fn walk_frames(
     seconds: f32,
     config: &PredictConfig,
     mut each: impl FnMut(usize, &FootIk),
+) {
+    walk_frames_with_input(terrain, fps, seconds, |_| *config, |k, ik, _| each(k, ik));
+}
+
+/// As [`walk_frames`], with frame `k`'s configuration from `config_at(k)`, also handing over
+/// each frame's input.
+fn walk_frames_with_input(
+    terrain: &TriangleTerrain,
+    fps: u32,
+    seconds: f32,
+    config_at: impl Fn(usize) -> PredictConfig,
+    mut each: impl FnMut(usize, &FootIk, &FrameInput<'_>),
 ) {
     let c = Character::generated();
     let clips = [&c.walk];
@@ -47,8 +60,8 @@ fn walk_frames(
             run_weight: 0.0,
             moving: true,
         };
-        ik.update(&input, terrain, config).unwrap();
-        each(k, &ik);
+        ik.update(&input, terrain, &config_at(k)).unwrap();
+        each(k, &ik, &input);
     }
 }
 
@@ -241,6 +254,64 @@ fn rejections_never_jump() {
             "{name}: the scene should reject a prediction"
         );
     }
+}
+
+/// The reactive baseline inside the solver continues from the predictive targets last shown
+/// whenever it starts to run again (it is not traced while prediction holds all the weight), and
+/// until then its output is the pose it would continue from. Up a staircase, prediction switched
+/// off and on again every second, so reactive IK starts over from feet raised or lowered.
+#[test]
+fn reactive_ik_takes_over_from_the_predictive_targets_last_shown() {
+    let terrain = scenes::bumps(8, 1.5, 7).terrain().unwrap();
+    let config_at = |k: usize| PredictConfig {
+        is_apply_predict_ik: (k / 60).is_multiple_of(2),
+        ..PredictConfig::default()
+    };
+    let mut last: Option<FrameOutput> = None;
+    let (mut restarts, mut following) = (0, 0);
+    walk_frames_with_input(&terrain, 60, 8.0, config_at, |k, ik, input| {
+        let out = *ik.output();
+        let raw = [0, 1].map(|f| input.root_position + input.root_rotation * input.legs[f].ankle);
+        if out.reactive_ran {
+            if let Some(prev) = last.filter(|p| !p.reactive_ran) {
+                let mut expected = ReactiveFootIk::new(2);
+                expected.follow(&prev.predictive);
+                let expected = expected
+                    .update(
+                        input.dt,
+                        input.root_position.y,
+                        &raw,
+                        &terrain,
+                        &ReactiveConfig::default(),
+                    )
+                    .unwrap();
+                assert_eq!(out.reactive, expected, "frame {k}");
+                // Not trivially: the feet were off the animation when it took over.
+                if prev
+                    .predictive
+                    .feet()
+                    .iter()
+                    .any(|f| f.offset_world.y.abs() > 0.01)
+                {
+                    restarts += 1;
+                }
+            }
+        } else {
+            for f in 0..2 {
+                let (r, p) = (out.reactive.feet()[f], out.predictive.feet()[f]);
+                assert_eq!(r.offset_world, p.offset_world, "frame {k}");
+                assert_eq!(r.ankle_world, raw[f] + p.offset_world, "frame {k}");
+                assert_eq!(r.tilt, p.tilt, "frame {k}");
+            }
+            assert_eq!(out.reactive.pelvis_offset, out.predictive.pelvis_offset);
+            following += 1;
+        }
+        last = Some(out);
+    });
+    assert!(
+        restarts >= 2 && following > 0,
+        "{restarts} restarts from moved feet, {following} frames following"
+    );
 }
 
 #[test]

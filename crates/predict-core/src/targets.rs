@@ -30,12 +30,15 @@ impl Default for FootTarget {
 }
 
 /// Every foot's goal and the pelvis offset, fixed size (no allocation per frame).
+// The pelvis and count come first: a biped's whole record is then the first 128 bytes, the two
+// cache lines a crowd's frame writes.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct IkTargets {
-    feet: [FootTarget; MAX_FEET],
-    count: usize,
     /// Offset to add to the animated pelvis, world space (vertical in practice).
     pub pelvis_offset: Vec3,
+    count: usize,
+    feet: [FootTarget; MAX_FEET],
 }
 
 impl IkTargets {
@@ -59,6 +62,20 @@ impl IkTargets {
     /// The feet's targets, mutable.
     pub fn feet_mut(&mut self) -> &mut [FootTarget] {
         &mut self.feet[..self.count]
+    }
+
+    /// Makes `self` equal to `other`, writing only the feet in use when the counts match: the
+    /// entries past the count keep their defaults in both (nothing can change them).
+    #[inline]
+    pub(crate) fn assign(&mut self, other: &Self) {
+        let n = other.count;
+        if self.count != n {
+            *self = *other;
+            return;
+        }
+        self.count = n;
+        self.feet[..n].copy_from_slice(&other.feet[..n]);
+        self.pelvis_offset = other.pelvis_offset;
     }
 }
 

@@ -11,10 +11,12 @@ pub const MAX_HULL_POINTS: usize = 34;
 
 /// An upper-convex polyline over progress along the swing: `x` is horizontal distance from the
 /// swing start (metres), `y` the ground (sole) height in world space (metres).
+// The length first: a short hull is read in the cache lines its points start in.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct UpperHull {
-    points: [Vec2; MAX_HULL_POINTS],
     len: usize,
+    points: [Vec2; MAX_HULL_POINTS],
 }
 
 impl Default for UpperHull {
@@ -94,6 +96,13 @@ impl UpperHull {
                 .map(|p| p.y)
                 .fold(ends, f32::max),
         )
+    }
+
+    /// Reads one point of every cache line the points take (to bring them in early); the
+    /// value means nothing.
+    #[inline]
+    pub(crate) fn warm(&self) -> f32 {
+        self.points().iter().step_by(8).map(|p| p.y).sum()
     }
 
     /// The highest point of the hull.

@@ -179,24 +179,27 @@ pub struct FootDebug {
 }
 
 /// One frame's result.
+// Laid out for a crowd, whose frames write every output to memory that is not in cache: the
+// small per-foot fields first, then the three target records, each with a biped's part first.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct FrameOutput {
+    /// Weight of prediction in the final targets, per foot.
+    pub predict_alpha: [f32; MAX_FEET],
+    /// Each foot's swing progress in `[0, 1]` (0 in stance; the first `foot_count` entries).
+    pub swing_progress: [f32; MAX_FEET],
+    /// Weight of prediction in the pelvis.
+    pub pelvis_alpha: f32,
+    /// Whether each foot is in its swing this frame (the first `foot_count` entries).
+    pub in_swing: [bool; MAX_FEET],
+    /// Whether the reactive baseline traced the terrain this frame.
+    pub reactive_ran: bool,
     /// The final targets: reactive and predictive blended.
     pub targets: IkTargets,
     /// The predictive targets alone.
     pub predictive: IkTargets,
     /// The reactive targets alone (when reactive IK did not run this frame, the pose it follows).
     pub reactive: IkTargets,
-    /// Weight of prediction in the final targets, per foot.
-    pub predict_alpha: [f32; MAX_FEET],
-    /// Weight of prediction in the pelvis.
-    pub pelvis_alpha: f32,
-    /// Whether the reactive baseline traced the terrain this frame.
-    pub reactive_ran: bool,
-    /// Whether each foot is in its swing this frame (the first `foot_count` entries).
-    pub in_swing: [bool; MAX_FEET],
-    /// Each foot's swing progress in `[0, 1]` (0 in stance; the first `foot_count` entries).
-    pub swing_progress: [f32; MAX_FEET],
 }
 
 impl FrameOutput {
@@ -208,20 +211,22 @@ impl FrameOutput {
     }
 }
 
+// 48 bytes, the quaternion first (a biped's two feet in 96 bytes, not two 64-byte records).
 #[derive(Clone, Copy, Debug)]
+#[repr(C)]
 struct FootState {
-    in_swing: bool,
-    /// Real seconds to landing at lift-off.
-    lift_remaining: f32,
-    /// Ground (sole) height under the planted foot, world space.
-    ground: f32,
-    ground_normal: Vec3,
     /// `ground_tilt(ground_normal)`, kept so a planted frame computes no tilt.
     tilt: Quat,
-    /// Whether prediction holds for this foot (false after a rejection, until a landing is found).
-    valid: bool,
+    ground_normal: Vec3,
+    /// Ground (sole) height under the planted foot, world space.
+    ground: f32,
+    /// Real seconds to landing at lift-off.
+    lift_remaining: f32,
     reject_alpha: f32,
     progress: f32,
+    in_swing: bool,
+    /// Whether prediction holds for this foot (false after a rejection, until a landing is found).
+    valid: bool,
 }
 
 impl Default for FootState {
@@ -267,12 +272,16 @@ const SWING_CLEARANCE: f32 = 0.02;
 #[derive(Clone, Debug)]
 #[repr(C)]
 pub struct FootIk {
-    // What every frame reads comes first, together (a crowd walks through thousands of solvers
-    // a frame; scattered fields cost a cache miss each): flags, weights, feet, reactive state.
-    // Then the plans (read only by a swinging foot), the output (only written), the reactive
-    // configuration, and the debug record on the heap.
+    // What every frame touches comes first, together (a crowd walks through thousands of
+    // solvers a frame, none of them in cache; every line touched is a miss): flags, weights and
+    // feet, then the output (written every frame). Then the plans (read only by a swinging
+    // foot), the reactive state (only while reactive IK has weight), its configuration, and the
+    // debug record on the heap.
     count: usize,
     initialized: bool,
+    /// Whether `reactive` is behind: it last ran before the output's predictive targets, which
+    /// it is brought to before it runs again (so a hand-over starts where the feet are).
+    reactive_behind: bool,
     was_running: Option<bool>,
     idle_alpha: f32,
     transition_alpha: f32,
@@ -283,11 +292,11 @@ pub struct FootIk {
     foot_heights: Option<[f32; MAX_FEET]>,
     queries: u64,
     feet: [FootState; MAX_FEET],
-    reactive: ReactiveFootIk,
-    /// The swing being flown, per foot (read only in a swing).
-    plans: [Option<SwingPlan>; MAX_FEET],
     /// Written every frame, read by the caller.
     output: FrameOutput,
+    /// The swing being flown, per foot (read only in a swing).
+    plans: [Option<SwingPlan>; MAX_FEET],
+    reactive: ReactiveFootIk,
     reactive_config: ReactiveConfig,
     /// The prediction steps of every foot: written at lift-offs and landings only, so kept on
     /// the heap, out of the way (5.6 KB; inline, it made each solver 8.6 KB instead of 2.8 KB,
@@ -314,6 +323,7 @@ impl FootIk {
             transition_timer: 0.0,
             was_running: None,
             initialized: false,
+            reactive_behind: false,
             queries: 0,
             foot_heights: None,
             output: FrameOutput {
@@ -423,6 +433,30 @@ impl FootIk {
         &self.debug[..self.count]
     }
 
+    /// Starts loading every cache line this frame reads or writes, back to back, before the
+    /// validation and un-mixing that come first: in a crowd the solver is not in cache, and
+    /// touched only where each field is needed, every miss would wait on the one before.
+    #[inline(always)]
+    fn warm(&self) {
+        let n = self.count.min(MAX_FEET);
+        let mut s = self.idle_alpha;
+        for foot in &self.feet[..n] {
+            s += foot.progress;
+        }
+        let o = &self.output;
+        s += o.pelvis_alpha;
+        for t in [&o.targets, &o.predictive, &o.reactive] {
+            s += t.pelvis_offset.x;
+            for f in t.feet() {
+                s += f.alpha;
+            }
+        }
+        for plan in self.plans[..n].iter().flatten() {
+            s += plan.start_tilt.x + plan.spacing + plan.hull.warm();
+        }
+        core::hint::black_box(s);
+    }
+
     /// Solves one frame.
     ///
     /// # Errors
@@ -434,6 +468,7 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<&FrameOutput, SolveError> {
+        self.warm();
         config.validate()?;
         validate_input(input)?;
         let n = self.count;
@@ -648,11 +683,24 @@ impl FootIk {
         // later hand-over starts where the feet are.
         let need_reactive = alphas[..n].iter().any(|&a| a < 1.0) || pelvis_alpha < 1.0;
         let reactive = if need_reactive {
-            self.reactive
-                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?
+            if self.reactive_behind {
+                // The last frame's predictive targets: where the feet were shown.
+                self.reactive.follow(&self.output.predictive);
+            }
+            let r = self
+                .reactive
+                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?;
+            self.reactive_behind = false;
+            r
         } else {
-            self.reactive.follow(&predictive);
-            self.reactive.targets_for(&raw[..n])
+            // What following the predictive targets gives, without writing the reactive state
+            // every frame: it catches up only when it runs again.
+            self.reactive_behind = true;
+            let mut r = predictive;
+            for (t, &ankle) in r.feet_mut().iter_mut().zip(&raw[..n]) {
+                t.ankle_world = ankle + t.offset_world;
+            }
+            r
         };
         let mut targets = IkTargets::new(n);
         for (f, t) in targets.feet_mut().iter_mut().enumerate() {
@@ -684,9 +732,9 @@ impl FootIk {
         };
 
         let out = &mut self.output;
-        out.targets = targets;
-        out.predictive = predictive;
-        out.reactive = reactive;
+        out.targets.assign(&targets);
+        out.predictive.assign(&predictive);
+        out.reactive.assign(&reactive);
         out.predict_alpha = alphas;
         out.pelvis_alpha = pelvis_alpha;
         out.reactive_ran = need_reactive;

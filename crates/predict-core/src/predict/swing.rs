@@ -7,7 +7,14 @@ use super::smootherstep;
 
 /// A swing planned at lift-off.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// Laid out for `pose_at`, read every frame of a swing from memory that is not in cache: the
+// fields it reads first, then the hull, whose first points it usually reads with them.
+#[repr(C)]
 pub struct SwingPlan {
+    /// Ground tilt at lift-off.
+    pub start_tilt: Quat,
+    /// Ground tilt at landing.
+    pub end_tilt: Quat,
     /// Foot-box centre (midway from ankle to toe) at lift-off, world space: the path's origin.
     pub start: Vec3,
     /// Horizontal unit direction from start to the foot-box centre at landing.
@@ -18,16 +25,6 @@ pub struct SwingPlan {
     pub start_sole: f32,
     /// Ground (sole) height at the landing, world space.
     pub end_sole: f32,
-    /// The predicted ankle target at landing, world space.
-    pub landing: Vec3,
-    /// Swing duration, seconds of real time.
-    pub duration: f32,
-    /// The filtered ground profile.
-    pub hull: UpperHull,
-    /// Ground tilt at lift-off.
-    pub start_tilt: Quat,
-    /// Ground tilt at landing.
-    pub end_tilt: Quat,
     /// Clearance kept above the hull, metres.
     pub clearance: f32,
     /// Half extents of the foot box (x width, y height, z length), metres.
@@ -35,6 +32,12 @@ pub struct SwingPlan {
     /// Distance between transition samples, metres: between two samples the foot box can cover
     /// ground either saw, so the hull is read as its highest over this distance either side.
     pub spacing: f32,
+    /// The predicted ankle target at landing, world space.
+    pub landing: Vec3,
+    /// Swing duration, seconds of real time.
+    pub duration: f32,
+    /// The filtered ground profile.
+    pub hull: UpperHull,
 }
 
 impl SwingPlan {
