@@ -280,7 +280,22 @@ impl TriangleTerrain {
         sort_by_key(&mut kids[..h]);
         for &(c, _) in &kids[..h] {
             stack.push(c);
+            self.touch(c);
         }
+    }
+
+    /// Starts loading what visiting node `i` will read first (its children, or its first
+    /// triangle), so that the misses of the nodes pushed together overlap instead of each
+    /// waiting until its node is popped. A plain load: its value is thrown away.
+    #[inline(always)]
+    fn touch(&self, i: u32) {
+        let node = self.node(i);
+        let v = if node.count > 0 {
+            self.mesh.triangles[node.first as usize][0] as f32
+        } else {
+            self.nodes[node.first as usize].0[0].min.x
+        };
+        core::hint::black_box(v);
     }
 
     /// The children of inner node `node`, with their node indices, in slot order.
@@ -391,6 +406,7 @@ impl TriangleTerrain {
             sort_by_key(&mut hits[..h]);
             for &(c, t) in &hits[..h] {
                 stack.push((c, -t));
+                self.touch(c);
             }
         }
     }
