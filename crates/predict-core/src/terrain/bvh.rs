@@ -569,13 +569,15 @@ impl Terrain for TriangleTerrain {
                 .fold(f32::INFINITY, f32::min)
         };
         let mut floor = floor_of(&limits);
+        // Tests without branches of their own (as in the triangle loop below): which nodes and
+        // triangles a query meets follows no pattern a branch predictor learns.
         let visit = |node: &Node, floor: f32| {
-            node.min.x <= hi.x + grow
-                && node.max.x >= lo.x - grow
-                && node.min.z <= hi.z + grow
-                && node.max.z >= lo.z - grow
-                && node.max.y >= floor - grow
-                && node.min.y <= hi.y + grow
+            (node.min.x <= hi.x + grow)
+                & (node.max.x >= lo.x - grow)
+                & (node.min.z <= hi.z + grow)
+                & (node.max.z >= lo.z - grow)
+                & (node.max.y >= floor - grow)
+                & (node.min.y <= hi.y + grow)
         };
         let mut stack: Stack<u32> = Stack::new();
         if visit(self.node(0), floor) {
@@ -593,28 +595,32 @@ impl Terrain for TriangleTerrain {
                     if thi.y < floor - grow {
                         continue;
                     }
-                    let mut refloor = false;
-                    // The triangle's part of the test, worked out for the first ray over it
-                    // and shared by the rest (the same numbers as one ray at a time).
-                    let mut shared: Option<Option<super::narrow::DownTri>> = None;
+                    // A ray meets the triangle only over its bounds, between its start and its
+                    // reach (a hair of slack: the exact test decides): one bit per ray.
+                    let mut over = 0u32;
                     for r in 0..k {
                         let o = origins[r];
-                        // A ray meets the triangle only over its bounds, between its start and
-                        // its reach (a hair of slack: the exact test decides).
-                        if o.x < tlo.x - grow
-                            || o.x > thi.x + grow
-                            || o.z < tlo.z - grow
-                            || o.z > thi.z + grow
-                            || tlo.y > o.y + grow
-                            || thi.y < o.y - limits[r] - grow
-                        {
-                            continue;
-                        }
-                        let Some(tri_down) =
-                            *shared.get_or_insert_with(|| super::narrow::down_tri(&c))
-                        else {
-                            break; // vertical: no ray straight down meets it
-                        };
+                        let off = (o.x < tlo.x - grow)
+                            | (o.x > thi.x + grow)
+                            | (o.z < tlo.z - grow)
+                            | (o.z > thi.z + grow)
+                            | (tlo.y > o.y + grow)
+                            | (thi.y < o.y - limits[r] - grow);
+                        over |= u32::from(!off) << r;
+                    }
+                    if over == 0 {
+                        continue;
+                    }
+                    // The triangle's part of the test, shared by its rays (the same numbers as
+                    // one ray at a time); none for a vertical triangle.
+                    let Some(tri_down) = super::narrow::down_tri(&c) else {
+                        continue;
+                    };
+                    let mut refloor = false;
+                    while over != 0 {
+                        let r = over.trailing_zeros() as usize;
+                        over &= over - 1;
+                        let o = origins[r];
                         if let Some((d, back)) = super::narrow::ray_down(&tri_down, o, limits[r])
                             && best[r].is_none_or(|(bd, _, _)| d < bd)
                         {

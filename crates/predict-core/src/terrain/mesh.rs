@@ -107,12 +107,12 @@ impl PreparedSweep {
         if self.vertical || self.down {
             // Moving down by t, the box's AABB meets [lo, hi] when its bottom −t is below hi.y
             // and its top −t above lo.y (both already grown by the half height).
-            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
-                return None;
-            }
+            // One branch, not four: which of a node's children a query meets follows no
+            // pattern a predictor learns.
             let t0 = (-hi.y).max(0.0);
             let t1 = (-lo.y).min(limit);
-            return (t0 <= t1).then_some(t0);
+            let off = (lo.x > 0.0) | (hi.x < 0.0) | (lo.z > 0.0) | (hi.z < 0.0) | !(t0 <= t1);
+            return (!off).then_some(t0);
         }
         // Outside the swept bounds within `limit`: no entry (a cheaper reject than the slabs,
         // and the common one for a wide node's children off the path).
@@ -263,11 +263,9 @@ impl PreparedRay {
         let (lo, hi) = (min - self.origin - grow, max - self.origin + grow);
         if self.down {
             // Moving down by t the ray is at height −t: inside from −hi.y to −lo.y.
-            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
-                return None;
-            }
             let (t0, t1) = ((-hi.y).max(0.0), (-lo.y).min(limit));
-            return (t0 <= t1).then_some(t0);
+            let off = (lo.x > 0.0) | (hi.x < 0.0) | (lo.z > 0.0) | (hi.z < 0.0) | !(t0 <= t1);
+            return (!off).then_some(t0);
         }
         slab(lo, hi, self.dir, self.inv_dir, limit)
     }
