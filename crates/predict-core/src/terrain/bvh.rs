@@ -2,7 +2,7 @@
 
 use alloc::vec::Vec;
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
@@ -569,6 +569,19 @@ impl Terrain for TriangleTerrain {
                 .fold(f32::INFINITY, f32::min)
         };
         let mut floor = floor_of(&limits);
+        // The rays four to a lane group (the lanes past `k` are NaN and meet nothing): each
+        // one's x, z, start height and lowest reach, for the triangle bounds test below.
+        let groups = k.div_ceil(4);
+        let mut lanes = [[[f32::NAN; 4]; MAX_RAY_BATCH / 4]; 4];
+        for (r, o) in origins.iter().enumerate() {
+            let (g, l) = (r / 4, r % 4);
+            lanes[0][g][l] = o.x;
+            lanes[1][g][l] = o.z;
+            lanes[2][g][l] = o.y + grow;
+            lanes[3][g][l] = o.y - limits[r] - grow;
+        }
+        let [ox, oz, tops, reach] = lanes.map(|v| v.map(Vec4::from_array));
+        let mut reach = reach;
         // Tests without branches of their own (as in the triangle loop below): which nodes and
         // triangles a query meets follows no pattern a branch predictor learns.
         let visit = |node: &Node, floor: f32| {
@@ -598,15 +611,17 @@ impl Terrain for TriangleTerrain {
                     // A ray meets the triangle only over its bounds, between its start and its
                     // reach (a hair of slack: the exact test decides): one bit per ray.
                     let mut over = 0u32;
-                    for r in 0..k {
-                        let o = origins[r];
-                        let off = (o.x < tlo.x - grow)
-                            | (o.x > thi.x + grow)
-                            | (o.z < tlo.z - grow)
-                            | (o.z > thi.z + grow)
-                            | (tlo.y > o.y + grow)
-                            | (thi.y < o.y - limits[r] - grow);
-                        over |= u32::from(!off) << r;
+                    let (x0, x1) = (Vec4::splat(tlo.x - grow), Vec4::splat(thi.x + grow));
+                    let (z0, z1) = (Vec4::splat(tlo.z - grow), Vec4::splat(thi.z + grow));
+                    let (y0, y1) = (Vec4::splat(tlo.y), Vec4::splat(thi.y));
+                    for g in 0..groups {
+                        let on = ox[g].cmpge(x0)
+                            & ox[g].cmple(x1)
+                            & oz[g].cmpge(z0)
+                            & oz[g].cmple(z1)
+                            & tops[g].cmpge(y0)
+                            & reach[g].cmple(y1);
+                        over |= on.bitmask() << (4 * g);
                     }
                     if over == 0 {
                         continue;
@@ -627,6 +642,9 @@ impl Terrain for TriangleTerrain {
                             refloor |= o.y - limits[r] <= floor;
                             limits[r] = d;
                             best[r] = Some((d, back, tri as u32));
+                            let mut v = reach[r / 4].to_array();
+                            v[r % 4] = o.y - d - grow;
+                            reach[r / 4] = Vec4::from_array(v);
                         }
                     }
                     if refloor {
