@@ -291,9 +291,11 @@ impl TriangleTerrain {
     fn touch(&self, i: u32) {
         let node = self.node(i);
         let v = if node.count > 0 {
-            self.mesh.triangles[node.first as usize][0] as f32
+            let [a, ..] = self.mesh.triangles[node.first as usize];
+            self.mesh.vertices[a as usize].y
         } else {
-            self.nodes[node.first as usize].0[0].min.x
+            let quad = &self.nodes[node.first as usize].0;
+            quad[0].min.x + quad[2].min.x
         };
         core::hint::black_box(v);
     }
