@@ -291,8 +291,11 @@ impl TriangleTerrain {
     fn touch(&self, i: u32) {
         let node = self.node(i);
         let v = if node.count > 0 {
-            let [a, ..] = self.mesh.triangles[node.first as usize];
-            self.mesh.vertices[a as usize].y
+            let v = &self.mesh.vertices;
+            self.mesh.triangles[self.leaf(node)]
+                .iter()
+                .map(|&[a, b, c]| v[a as usize].y + v[b as usize].y + v[c as usize].y)
+                .sum()
         } else {
             let quad = &self.nodes[node.first as usize].0;
             quad[0].min.x + quad[2].min.x
