@@ -1,0 +1,451 @@
+//! Two builds of `predict-core` in one process, timed in alternation: `a` (a base revision) and
+//! `b` (the working tree), so that the host's drift (this machine's load moves a benchmark by
+//! tens of per cent between runs minutes apart) touches both alike. `scripts/ab-bench.sh` makes
+//! the two crates, builds this harness twice (the second time with the slots swapped, since a
+//! crate's place in the binary alone moves its speed by a few per cent) and runs it.
+//!
+//! Modes (argument 1; argument 2 is the number of rounds):
+//! - `crowd`: the bench's 10,000 walkers on its 1M-triangle terrain, one 60 Hz frame a round,
+//!   every walker's input sampled before the timed loop (the updates alone);
+//! - `crowdstep`: the same with each walker's input sampled right before its update, as
+//!   `crowd/10k_60hz` does;
+//! - `seq`: the lift-offs of the crowd's next frame, each on a clone, one after another (warm
+//!   caches, but branches no predictor has learnt);
+//! - `lift`, `flat`: `predict/lift_event` and `predict/lift_event_without_transitions`, the
+//!   same lift-off repeated on 200 clones a round.
+//!
+//! Prints `b/a`, the median over rounds of each round's ratio.
+
+use std::hint::black_box;
+
+macro_rules! harness {
+    ($m:ident, $c:ident) => {
+        pub mod $m {
+            use glam::{Quat, Vec3};
+            use std::hint::black_box;
+            use $c::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
+            use $c::config::PredictConfig;
+            use $c::curve::{Key, Vec3Curve};
+            use $c::phase::PhasePlacement;
+            use $c::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+            use $c::terrain::TriangleTerrain;
+
+            const SPEED: f32 = 1.4;
+            const CYCLE: f32 = 1.1;
+            const DT: f32 = 1.0 / 60.0;
+
+            // The walk, terrain and walkers of `crates/predict-core/benches/predict.rs`.
+            fn walk() -> Clip {
+                let half = SPEED * CYCLE * 0.25;
+                let feet = (0..2)
+                    .map(|side| {
+                        let x = if side == 0 { 0.1 } else { -0.1 };
+                        let lift = if side == 0 { 0.0 } else { 0.5 };
+                        let (mut ankle, mut toe) = (Vec::new(), Vec::new());
+                        for k in 0..=66 {
+                            let t = CYCLE * k as f32 / 66.0;
+                            let s = (t / CYCLE - lift).rem_euclid(1.0);
+                            let (along, h) = if s < 0.5 {
+                                let u = s * 2.0;
+                                (
+                                    -half + 2.0 * half * u,
+                                    0.1 * (u * core::f32::consts::PI).sin(),
+                                )
+                            } else {
+                                (half - 4.0 * half * (s - 0.5), 0.0)
+                            };
+                            let p = Vec3::new(x, 0.1 + h, along);
+                            ankle.push(Key::linear(t, p));
+                            toe.push(Key::linear(t, p + Vec3::new(0.0, -0.08, 0.13)));
+                        }
+                        FootCurves {
+                            ankle_root_space: Vec3Curve::new(ankle).unwrap(),
+                            toe_root_space: Vec3Curve::new(toe).unwrap(),
+                        }
+                    })
+                    .collect();
+                Clip {
+                    schema_version: CLIP_SCHEMA_VERSION,
+                    name: "Walk_F".into(),
+                    gait: Gait::Walk,
+                    direction: Direction::F,
+                    phases: PhasePlacement::biped(0.0).place(CYCLE, &[]).unwrap(),
+                    feet,
+                    sync_markers: vec![],
+                    root_velocity: Vec3::Z * SPEED,
+                }
+            }
+
+            fn height(x: f32, z: f32) -> f32 {
+                0.6 * (x * 0.25).sin() * (z * 0.2).cos()
+                    + ((x + z) * 0.6).floor() * 0.05 % 0.3
+                    + 0.03 * (x * 7.0).sin() * (z * 5.0).sin()
+            }
+
+            fn heightfield(n: usize) -> TriangleTerrain {
+                let s = 0.1;
+                let mut v = Vec::with_capacity(n * n);
+                for i in 0..n {
+                    for j in 0..n {
+                        let (x, z) = (i as f32 * s, j as f32 * s);
+                        v.push(Vec3::new(x, height(x, z), z));
+                    }
+                }
+                let id = |i: usize, j: usize| (i * n + j) as u32;
+                let mut t = Vec::new();
+                for i in 0..n - 1 {
+                    for j in 0..n - 1 {
+                        t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+                        t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+                    }
+                }
+                TriangleTerrain::new(v, t).unwrap()
+            }
+
+            fn pose(clip: &Clip, t: f32) -> [LegPose; 2] {
+                [0, 1].map(|f| {
+                    let ankle = clip.ankle_root_space(f, t);
+                    LegPose {
+                        hip: Vec3::new(ankle.x, 0.88, 0.0),
+                        knee: Vec3::new(ankle.x, 0.48, 0.05),
+                        ankle,
+                        toe: clip.toe_root_space(f, t),
+                    }
+                })
+            }
+
+            fn input<'a>(
+                clips: &'a [&'a Clip],
+                times: &'a [f32; 1],
+                legs: &'a [LegPose; 2],
+                root: Vec3,
+                dt: f32,
+            ) -> FrameInput<'a> {
+                FrameInput {
+                    dt,
+                    root_position: root,
+                    root_rotation: Quat::IDENTITY,
+                    root_velocity: Vec3::Z * SPEED,
+                    yaw_rate: 0.0,
+                    clips,
+                    weights: &[1.0],
+                    times: ClipTimes::PerClip(times),
+                    legs,
+                    run_weight: 0.0,
+                    moving: true,
+                }
+            }
+
+            struct Walker {
+                ik: FootIk,
+                start: Vec3,
+                offset: f32,
+            }
+
+            /// One walker's input at time `t`: clip time, leg pose, root.
+            type Sampled = (f32, [LegPose; 2], Vec3);
+
+            pub struct Crowd {
+                clip: Clip,
+                config: PredictConfig,
+                terrain: TriangleTerrain,
+                walkers: Vec<Walker>,
+                t: f32,
+                inputs: Vec<Sampled>,
+                /// Prediction queries of the last frame (both builds must do the same work).
+                pub queries: u64,
+            }
+
+            impl Crowd {
+                pub fn new(n: usize) -> Self {
+                    let walkers = (0..n)
+                        .map(|i| {
+                            let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
+                            Walker {
+                                ik: FootIk::new(2),
+                                start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
+                                offset: (i as f32 * 0.377) % CYCLE,
+                            }
+                        })
+                        .collect();
+                    let mut c = Self {
+                        clip: walk(),
+                        config: PredictConfig::default(),
+                        terrain: heightfield(725),
+                        walkers,
+                        t: 0.0,
+                        inputs: Vec::new(),
+                        queries: 0,
+                    };
+                    c.sample();
+                    c.run(0.0);
+                    c
+                }
+
+                fn sample_one(&self, w: &Walker) -> Sampled {
+                    let ct = (self.t + w.offset) % CYCLE;
+                    let mut root = w.start + Vec3::Z * (SPEED * self.t);
+                    root.y = height(root.x, root.z);
+                    (ct, pose(&self.clip, ct), root)
+                }
+
+                fn sample(&mut self) {
+                    self.inputs = self.walkers.iter().map(|w| self.sample_one(w)).collect();
+                }
+
+                fn run(&mut self, dt: f32) {
+                    let clips = [&self.clip];
+                    for (w, (ct, legs, root)) in self.walkers.iter_mut().zip(&self.inputs) {
+                        let times = [*ct];
+                        let i = input(&clips, &times, legs, *root, dt);
+                        black_box(w.ik.update(&i, &self.terrain, &self.config).unwrap());
+                    }
+                }
+
+                fn advance(&mut self) {
+                    self.t += DT;
+                    if self.t > 14.0 {
+                        self.t = DT;
+                    }
+                }
+
+                fn count_queries(&self) -> u64 {
+                    self.walkers.iter().map(|w| w.ik.prediction_queries()).sum()
+                }
+
+                /// One frame, inputs sampled first; seconds of the updates alone.
+                pub fn frame(&mut self) -> f64 {
+                    self.advance();
+                    self.sample();
+                    let q = self.count_queries();
+                    let start = std::time::Instant::now();
+                    self.run(DT);
+                    let took = start.elapsed().as_secs_f64();
+                    self.queries = self.count_queries() - q;
+                    took
+                }
+
+                /// One frame, each input sampled right before its update; seconds of both.
+                pub fn frame_sampling(&mut self) -> f64 {
+                    self.advance();
+                    let q = self.count_queries();
+                    let clips = [&self.clip];
+                    let start = std::time::Instant::now();
+                    for k in 0..self.walkers.len() {
+                        let (ct, legs, root) = self.sample_one(&self.walkers[k]);
+                        let times = [ct];
+                        let i = input(&clips, &times, &legs, root, DT);
+                        let w = &mut self.walkers[k];
+                        black_box(w.ik.update(&i, &self.terrain, &self.config).unwrap());
+                    }
+                    let took = start.elapsed().as_secs_f64();
+                    self.queries = self.count_queries() - q;
+                    took
+                }
+
+                /// The walkers that lift a foot next frame (solvers as they are before it).
+                fn lifters(&mut self) -> Vec<(FootIk, usize)> {
+                    self.advance();
+                    self.sample();
+                    let clips = [&self.clip];
+                    let mut out = Vec::new();
+                    for (k, w) in self.walkers.iter().enumerate() {
+                        let (ct, legs, root) = &self.inputs[k];
+                        let mut probe = w.ik.clone();
+                        let times = [*ct];
+                        let i = input(&clips, &times, legs, *root, DT);
+                        probe.update(&i, &self.terrain, &self.config).unwrap();
+                        if probe.prediction_queries() > w.ik.prediction_queries() {
+                            out.push((w.ik.clone(), k));
+                        }
+                    }
+                    out
+                }
+            }
+
+            /// The lift-offs of a crowd's next frame, replayed one after another on clones.
+            pub struct Sequence {
+                crowd: Crowd,
+                lifters: Vec<(FootIk, usize)>,
+                pool: Vec<FootIk>,
+            }
+
+            impl Sequence {
+                pub fn new() -> Self {
+                    let mut crowd = Crowd::new(10_000);
+                    for _ in 0..30 {
+                        crowd.frame();
+                    }
+                    let lifters = crowd.lifters();
+                    Self {
+                        crowd,
+                        lifters,
+                        pool: Vec::new(),
+                    }
+                }
+
+                pub fn len(&self) -> usize {
+                    self.lifters.len()
+                }
+
+                /// Seconds per lift-off, over one pass of all of them.
+                pub fn pass(&mut self) -> f64 {
+                    self.pool = self.lifters.iter().map(|(ik, _)| ik.clone()).collect();
+                    let c = &self.crowd;
+                    let clips = [&c.clip];
+                    let start = std::time::Instant::now();
+                    for (ik, (_, k)) in self.pool.iter_mut().zip(&self.lifters) {
+                        let (ct, legs, root) = &c.inputs[*k];
+                        let times = [*ct];
+                        let i = input(&clips, &times, legs, *root, DT);
+                        black_box(ik.update(&i, &c.terrain, &c.config).unwrap());
+                    }
+                    start.elapsed().as_secs_f64() / self.lifters.len() as f64
+                }
+            }
+
+            /// `predict/lift_event`'s lift-off (or, `flat`, without transition sweeps).
+            pub struct Lift {
+                clip: Clip,
+                config: PredictConfig,
+                terrain: TriangleTerrain,
+                before: FootIk,
+                at: Sampled,
+                pool: Vec<FootIk>,
+            }
+
+            impl Lift {
+                pub fn new(flat: bool) -> Self {
+                    let clip = walk();
+                    let mut config = PredictConfig::default();
+                    if flat {
+                        config.transition_sub_section_length = 100.0;
+                    }
+                    let terrain = heightfield(257);
+                    let start = Vec3::new(12.0, 0.0, 4.0);
+                    let at = |t: f32| {
+                        let ct = t % CYCLE;
+                        let mut root = start + Vec3::Z * (SPEED * t);
+                        root.y = height(root.x, root.z);
+                        (ct, pose(&clip, ct), root)
+                    };
+                    let mut before = FootIk::new(2);
+                    let lift_frame = (CYCLE / DT).ceil() as usize;
+                    let clips = [&clip];
+                    for k in 0..lift_frame {
+                        let (ct, legs, root) = at(k as f32 * DT);
+                        let dt = if k == 0 { 0.0 } else { DT };
+                        let times = [ct];
+                        let i = input(&clips, &times, &legs, root, dt);
+                        before.update(&i, &terrain, &config).unwrap();
+                    }
+                    let at = at(lift_frame as f32 * DT);
+                    Self {
+                        clip,
+                        config,
+                        terrain,
+                        before,
+                        at,
+                        pool: Vec::new(),
+                    }
+                }
+
+                /// Seconds per lift-off over 200 clones.
+                pub fn batch(&mut self) -> f64 {
+                    self.pool = (0..200).map(|_| self.before.clone()).collect();
+                    let clips = [&self.clip];
+                    let (ct, legs, root) = &self.at;
+                    let times = [*ct];
+                    let i = input(&clips, &times, legs, *root, DT);
+                    let start = std::time::Instant::now();
+                    for ik in &mut self.pool {
+                        black_box(ik.update(&i, &self.terrain, &self.config).unwrap());
+                    }
+                    start.elapsed().as_secs_f64() / 200.0
+                }
+            }
+        }
+    };
+}
+
+harness!(slot_a, a);
+harness!(slot_b, b);
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Runs `a` and `b` alternately (which goes first alternates too) for `rounds` rounds.
+fn alternate(
+    rounds: usize,
+    mut a: impl FnMut() -> f64,
+    mut b: impl FnMut() -> f64,
+    check: impl Fn(),
+) -> (f64, f64, f64) {
+    let (mut ta, mut tb, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for r in 0..rounds {
+        let (x, y) = if r % 2 == 0 {
+            let x = a();
+            (x, b())
+        } else {
+            let y = b();
+            (a(), y)
+        };
+        check();
+        ta.push(x);
+        tb.push(y);
+        ratio.push(y / x);
+    }
+    (median(&mut ta), median(&mut tb), median(&mut ratio))
+}
+
+fn main() {
+    let mode = std::env::args().nth(1).unwrap_or_else(|| "crowd".into());
+    let rounds: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(150);
+    let (unit, scale, (ta, tb, ratio)) = match mode.as_str() {
+        "crowd" | "crowdstep" => {
+            let step = mode == "crowdstep";
+            let a = std::cell::RefCell::new(slot_a::Crowd::new(10_000));
+            let b = std::cell::RefCell::new(slot_b::Crowd::new(10_000));
+            let frame_a = || {
+                let mut c = a.borrow_mut();
+                if step { c.frame_sampling() } else { c.frame() }
+            };
+            let frame_b = || {
+                let mut c = b.borrow_mut();
+                if step { c.frame_sampling() } else { c.frame() }
+            };
+            let check = || {
+                assert_eq!(a.borrow().queries, b.borrow().queries, "both must do the same work")
+            };
+            ("ms a frame", 1e3, alternate(rounds, frame_a, frame_b, check))
+        }
+        "seq" => {
+            let (mut a, mut b) = (slot_a::Sequence::new(), slot_b::Sequence::new());
+            assert_eq!(a.len(), b.len(), "both must replay the same lift-offs");
+            eprintln!("{} lift-offs", a.len());
+            let r = alternate(rounds, || a.pass(), || b.pass(), || ());
+            ("us a lift-off", 1e6, r)
+        }
+        "lift" | "flat" => {
+            let flat = mode == "flat";
+            let (mut a, mut b) = (slot_a::Lift::new(flat), slot_b::Lift::new(flat));
+            let r = alternate(rounds, || a.batch(), || b.batch(), || ());
+            ("us a lift-off", 1e6, r)
+        }
+        other => {
+            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift or flat");
+            std::process::exit(2);
+        }
+    };
+    println!(
+        "{mode}: a {:.2} {unit}, b {:.2} {unit}, b/a {ratio:.3} (median of {rounds} rounds)",
+        ta * scale,
+        tb * scale
+    );
+    black_box(());
+}
