@@ -473,12 +473,14 @@ fn crowd_split(
     // The next frame's lift-offs, each replayed 20 times on a clone with a warm cache.
     t += dt;
     let mut hot = Vec::new();
+    let mut lifting = Vec::new();
     for w in crowd.iter() {
         let mut probe = w.clone();
         step(&mut probe, clip, terrain, config, t, dt);
         if probe.ik.prediction_queries() == w.ik.prediction_queries() {
             continue;
         }
+        lifting.push(w.clone());
         let mut best = f64::MAX;
         for _ in 0..20 {
             let mut x = w.clone();
@@ -492,6 +494,26 @@ fn crowd_split(
         "crowd: the next frame's {} lift-offs replayed in cache: {:.1} us each (median of each one's best of 20)",
         hot.len(),
         median(&mut hot)
+    );
+    // The same lift-offs one after another, ten times over: warm caches but, unlike one
+    // lift-off repeated (as `predict/lift_event` is), branches no predictor has learnt.
+    let mut passes = Vec::new();
+    for _ in 0..10 {
+        let mut clones = lifting.clone();
+        let inputs: Vec<Sampled<'_>> = clones
+            .iter()
+            .map(|w| Sampled::new(w, clip, t, dt))
+            .collect();
+        let start = Instant::now();
+        for (w, input) in clones.iter_mut().zip(&inputs) {
+            black_box(w.ik.update(&input.input(), terrain, config).unwrap());
+        }
+        passes.push(start.elapsed().as_secs_f64() * 1e6 / clones.len().max(1) as f64);
+    }
+    eprintln!(
+        "crowd: the same {} lift-offs one after another: {:.1} us each (median of 10 passes)",
+        lifting.len(),
+        median(&mut passes)
     );
 }
 
