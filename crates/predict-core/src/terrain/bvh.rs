@@ -376,7 +376,7 @@ impl TriangleTerrain {
     /// within the current limit (or `None` to skip it), `leaf` tests a leaf's triangles and
     /// lowers the limit when it finds something nearer.
     #[inline]
-    fn nearest_first(
+    fn nearest_first<const TOUCH: bool>(
         &self,
         mut limit: f32,
         enter: impl Fn(&Node, f32) -> Option<f32>,
@@ -411,7 +411,9 @@ impl TriangleTerrain {
             sort_by_key(&mut hits[..h]);
             for &(c, t) in &hits[..h] {
                 stack.push((c, -t));
-                self.touch(c);
+                if TOUCH {
+                    self.touch(c);
+                }
             }
         }
     }
@@ -523,7 +525,8 @@ impl Terrain for TriangleTerrain {
     fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
         let q = PreparedSweep::new(sweep)?;
         let mut best: Option<(super::narrow::LocalHit, u32)> = None;
-        self.nearest_first(
+        // A box's sweep descends through several children at once: touched as pushed.
+        self.nearest_first::<true>(
             q.max_distance,
             |n, limit| q.enter(n.min, n.max, limit),
             |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
@@ -535,7 +538,9 @@ impl Terrain for TriangleTerrain {
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
         let q = PreparedRay::new(ray)?;
         let mut best: Option<(f32, bool, u32)> = None;
-        self.nearest_first(
+        // A single ray's path is narrow: the siblings it pushes are mostly left unvisited, and
+        // touching them costs the reactive baseline's two traces a frame more than it saves.
+        self.nearest_first::<false>(
             q.max_distance,
             |n, limit| q.enter(n.min, n.max, limit),
             |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),

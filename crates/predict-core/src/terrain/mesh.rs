@@ -263,9 +263,11 @@ impl PreparedRay {
         let (lo, hi) = (min - self.origin - grow, max - self.origin + grow);
         if self.down {
             // Moving down by t the ray is at height −t: inside from −hi.y to −lo.y.
+            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
+                return None;
+            }
             let (t0, t1) = ((-hi.y).max(0.0), (-lo.y).min(limit));
-            let off = (lo.x > 0.0) | (hi.x < 0.0) | (lo.z > 0.0) | (hi.z < 0.0) | !(t0 <= t1);
-            return (!off).then_some(t0);
+            return (t0 <= t1).then_some(t0);
         }
         slab(lo, hi, self.dir, self.inv_dir, limit)
     }
