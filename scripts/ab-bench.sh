@@ -57,6 +57,7 @@ manifest() {
 git archive "$rev" crates/predict-core/src | tar -x -C "$dir/base" --strip-components=2
 cp -r crates/predict-core/src "$dir/tree/src"
 cp scripts/ab/main.rs "$dir/h/src/main.rs"
+cp crates/predict-core/benches/common/workload.rs "$dir/h/src/workload.rs"
 cp Cargo.lock "$dir/h/Cargo.lock"
 
 build() { # slot a's source, slot b's source, output binary

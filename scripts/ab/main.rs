@@ -21,120 +21,22 @@ use std::hint::black_box;
 macro_rules! harness {
     ($m:ident, $c:ident) => {
         pub mod $m {
-            use glam::{Quat, Vec3};
+            use glam::Vec3;
             use std::hint::black_box;
-            use $c::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
+            use $c::clip::Clip;
             use $c::config::PredictConfig;
-            use $c::curve::{Key, Vec3Curve};
-            use $c::phase::PhasePlacement;
-            use $c::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+            use $c::predict::{FootIk, LegPose};
             use $c::terrain::TriangleTerrain;
 
-            const SPEED: f32 = 1.4;
-            const CYCLE: f32 = 1.1;
+            /// The walk, terrain and poses of `crates/predict-core/benches/predict.rs`.
+            mod workload {
+                use $c as pc;
+                include!("workload.rs");
+            }
+            use workload::{CYCLE, SPEED, frame_input as input, height, heightfield, pose, walk};
+
             const DT: f32 = 1.0 / 60.0;
 
-            // The walk, terrain and walkers of `crates/predict-core/benches/predict.rs`.
-            fn walk() -> Clip {
-                let half = SPEED * CYCLE * 0.25;
-                let feet = (0..2)
-                    .map(|side| {
-                        let x = if side == 0 { 0.1 } else { -0.1 };
-                        let lift = if side == 0 { 0.0 } else { 0.5 };
-                        let (mut ankle, mut toe) = (Vec::new(), Vec::new());
-                        for k in 0..=66 {
-                            let t = CYCLE * k as f32 / 66.0;
-                            let s = (t / CYCLE - lift).rem_euclid(1.0);
-                            let (along, h) = if s < 0.5 {
-                                let u = s * 2.0;
-                                (
-                                    -half + 2.0 * half * u,
-                                    0.1 * (u * core::f32::consts::PI).sin(),
-                                )
-                            } else {
-                                (half - 4.0 * half * (s - 0.5), 0.0)
-                            };
-                            let p = Vec3::new(x, 0.1 + h, along);
-                            ankle.push(Key::linear(t, p));
-                            toe.push(Key::linear(t, p + Vec3::new(0.0, -0.08, 0.13)));
-                        }
-                        FootCurves {
-                            ankle_root_space: Vec3Curve::new(ankle).unwrap(),
-                            toe_root_space: Vec3Curve::new(toe).unwrap(),
-                        }
-                    })
-                    .collect();
-                Clip {
-                    schema_version: CLIP_SCHEMA_VERSION,
-                    name: "Walk_F".into(),
-                    gait: Gait::Walk,
-                    direction: Direction::F,
-                    phases: PhasePlacement::biped(0.0).place(CYCLE, &[]).unwrap(),
-                    feet,
-                    sync_markers: vec![],
-                    root_velocity: Vec3::Z * SPEED,
-                }
-            }
-
-            fn height(x: f32, z: f32) -> f32 {
-                0.6 * (x * 0.25).sin() * (z * 0.2).cos()
-                    + ((x + z) * 0.6).floor() * 0.05 % 0.3
-                    + 0.03 * (x * 7.0).sin() * (z * 5.0).sin()
-            }
-
-            fn heightfield(n: usize) -> TriangleTerrain {
-                let s = 0.1;
-                let mut v = Vec::with_capacity(n * n);
-                for i in 0..n {
-                    for j in 0..n {
-                        let (x, z) = (i as f32 * s, j as f32 * s);
-                        v.push(Vec3::new(x, height(x, z), z));
-                    }
-                }
-                let id = |i: usize, j: usize| (i * n + j) as u32;
-                let mut t = Vec::new();
-                for i in 0..n - 1 {
-                    for j in 0..n - 1 {
-                        t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
-                        t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
-                    }
-                }
-                TriangleTerrain::new(v, t).unwrap()
-            }
-
-            fn pose(clip: &Clip, t: f32) -> [LegPose; 2] {
-                [0, 1].map(|f| {
-                    let ankle = clip.ankle_root_space(f, t);
-                    LegPose {
-                        hip: Vec3::new(ankle.x, 0.88, 0.0),
-                        knee: Vec3::new(ankle.x, 0.48, 0.05),
-                        ankle,
-                        toe: clip.toe_root_space(f, t),
-                    }
-                })
-            }
-
-            fn input<'a>(
-                clips: &'a [&'a Clip],
-                times: &'a [f32; 1],
-                legs: &'a [LegPose; 2],
-                root: Vec3,
-                dt: f32,
-            ) -> FrameInput<'a> {
-                FrameInput {
-                    dt,
-                    root_position: root,
-                    root_rotation: Quat::IDENTITY,
-                    root_velocity: Vec3::Z * SPEED,
-                    yaw_rate: 0.0,
-                    clips,
-                    weights: &[1.0],
-                    times: ClipTimes::PerClip(times),
-                    legs,
-                    run_weight: 0.0,
-                    moving: true,
-                }
-            }
 
             struct Walker {
                 ik: FootIk,

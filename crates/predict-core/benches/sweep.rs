@@ -29,33 +29,13 @@ impl Rng {
     }
 }
 
-/// Hills, steps and bumps on an `n`×`n`-vertex grid, 0.1 m apart.
-fn height(x: f32, z: f32) -> f32 {
-    let hills = 0.6 * (x * 0.25).sin() * (z * 0.2).cos();
-    let steps = ((x + z) * 0.6).floor() * 0.05 % 0.3;
-    let bumps = 0.03 * (x * 7.0).sin() * (z * 5.0).sin();
-    hills + steps + bumps
+/// The heightfield of the predictor benchmarks (hills, steps and bumps, 0.1 m grid), shared.
+#[allow(dead_code)] // the walk and its inputs are the predictor benchmarks'
+mod workload {
+    use predict_core as pc;
+    include!("common/workload.rs");
 }
-
-fn heightfield(n: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let s = 0.1;
-    let mut v = Vec::with_capacity(n * n);
-    for i in 0..n {
-        for j in 0..n {
-            let (x, z) = (i as f32 * s, j as f32 * s);
-            v.push(Vec3::new(x, height(x, z), z));
-        }
-    }
-    let id = |i: usize, j: usize| (i * n + j) as u32;
-    let mut t = Vec::with_capacity((n - 1) * (n - 1) * 2);
-    for i in 0..n - 1 {
-        for j in 0..n - 1 {
-            t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
-            t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
-        }
-    }
-    (v, t)
-}
+use workload::{grid as heightfield, height};
 
 const FOOT: Vec3 = Vec3::new(0.06, 0.05, 0.13);
 const QUERIES: usize = 1024;
