@@ -107,12 +107,12 @@ impl PreparedSweep {
         if self.vertical || self.down {
             // Moving down by t, the box's AABB meets [lo, hi] when its bottom −t is below hi.y
             // and its top −t above lo.y (both already grown by the half height).
-            // One branch, not four: which of a node's children a query meets follows no
-            // pattern a predictor learns.
+            if lo.x > 0.0 || hi.x < 0.0 || lo.z > 0.0 || hi.z < 0.0 {
+                return None;
+            }
             let t0 = (-hi.y).max(0.0);
             let t1 = (-lo.y).min(limit);
-            let off = (lo.x > 0.0) | (hi.x < 0.0) | (lo.z > 0.0) | (hi.z < 0.0) | !(t0 <= t1);
-            return (!off).then_some(t0);
+            return (t0 <= t1).then_some(t0);
         }
         // Outside the swept bounds within `limit`: no entry (a cheaper reject than the slabs,
         // and the common one for a wide node's children off the path).
