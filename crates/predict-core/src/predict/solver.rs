@@ -433,9 +433,10 @@ impl FootIk {
         &self.debug[..self.count]
     }
 
-    /// Starts loading every cache line this frame reads or writes, back to back, before the
-    /// validation and un-mixing that come first: in a crowd the solver is not in cache, and
-    /// touched only where each field is needed, every miss would wait on the one before.
+    /// Starts loading the cache lines a frame uses (the feet, the output's records, the
+    /// swinging feet's plans and hull points), back to back, before the validation and un-mixing
+    /// that come first: in a crowd the solver is not in cache, and touched only where each field
+    /// is needed, every miss would wait on the one before.
     #[inline(always)]
     fn warm(&self) {
         let n = self.count.min(MAX_FEET);

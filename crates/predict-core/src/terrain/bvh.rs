@@ -284,9 +284,10 @@ impl TriangleTerrain {
         }
     }
 
-    /// Starts loading what visiting node `i` will read first (its children, or its first
-    /// triangle), so that the misses of the nodes pushed together overlap instead of each
-    /// waiting until its node is popped. A plain load: its value is thrown away.
+    /// Starts loading what visiting node `i` will read (both lines of its children's quad, or
+    /// every corner of its leaf's triangles), so that the misses of the nodes pushed together
+    /// overlap instead of each waiting until its node is popped. Plain loads: the values are
+    /// thrown away.
     #[inline(always)]
     fn touch(&self, i: u32) {
         let node = self.node(i);
