@@ -33,7 +33,9 @@ macro_rules! harness {
                 use $c as pc;
                 include!("workload.rs");
             }
-            use workload::{CYCLE, SPEED, frame_input as input, height, heightfield, pose, walk};
+            use workload::{
+                CYCLE, SPEED, crowd_walker, frame_input as input, height, heightfield, pose, walk,
+            };
 
             const DT: f32 = 1.0 / 60.0;
 
@@ -62,11 +64,11 @@ macro_rules! harness {
                 pub fn new(n: usize) -> Self {
                     let walkers = (0..n)
                         .map(|i| {
-                            let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
+                            let (start, offset) = crowd_walker(i);
                             Walker {
                                 ik: FootIk::new(2),
-                                start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
-                                offset: (i as f32 * 0.377) % CYCLE,
+                                start,
+                                offset,
                             }
                         })
                         .collect();

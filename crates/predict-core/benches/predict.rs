@@ -20,7 +20,7 @@ mod workload {
     use predict_core as pc;
     include!("common/workload.rs");
 }
-use workload::{CYCLE, SPEED, frame_input, height, heightfield, pose, walk};
+use workload::{CYCLE, SPEED, crowd_walker, frame_input, height, heightfield, pose, walk};
 
 /// Stairs up from z = 2 m: 15 cm risers, 28 cm treads, 6 m wide; the game-level case of big
 /// flat faces (the heightfield is the worst case: every face sloped, small triangles).
@@ -293,11 +293,11 @@ fn benches(c: &mut Criterion) {
     let big = heightfield(725);
     let mut crowd: Vec<Walker> = (0..10_000)
         .map(|i| {
-            let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
+            let (start, offset) = crowd_walker(i);
             Walker {
                 ik: FootIk::new(2),
-                start: Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
-                offset: (i as f32 * 0.377) % CYCLE,
+                start,
+                offset,
                 ground: height,
             }
         })

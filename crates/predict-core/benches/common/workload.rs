@@ -127,3 +127,13 @@ pub(crate) fn frame_input<'a>(
         moving: true,
     }
 }
+
+/// Walker `i` of the crowd: its start (100 a row, 0.68 m apart, rows 0.4 m apart) and its
+/// phase offset in seconds (staggered).
+pub(crate) fn crowd_walker(i: usize) -> (Vec3, f32) {
+    let (gx, gz) = ((i % 100) as f32, (i / 100) as f32);
+    (
+        Vec3::new(2.0 + gx * 0.68, 0.0, 2.0 + gz * 0.4),
+        (i as f32 * 0.377) % CYCLE,
+    )
+}
