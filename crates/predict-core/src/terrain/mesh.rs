@@ -205,6 +205,38 @@ impl PreparedSweep {
         Some(h)
     }
 
+    /// Whether the box, moving from the origin, cannot meet the plane of triangle `t` (relative
+    /// to the origin) within `limit`: the face normal is one of the separating axes, so the
+    /// box's entry along it bounds the time of impact from below. A few products in world space
+    /// instead of the 13 axes in the box's frame. It rejects only with a margin (1e-4 m, and
+    /// 1e-5 of the magnitudes summed, dozens of times the rounding of either frame), so every
+    /// triangle the full test could find within `limit` still reaches it; faces nearly parallel
+    /// to the motion, and degenerate ones, never are rejected here.
+    #[inline]
+    fn beyond_plane(&self, t: &Tri, limit: f32) -> bool {
+        let n = (t[1] - t[0]).cross(t[2] - t[0]);
+        let s = self.dir.dot(n);
+        let size = n.x.abs() + n.y.abs() + n.z.abs();
+        if !(s.abs() > 1e-2 * size) {
+            return false;
+        }
+        let b = &self.basis;
+        let r = self.half.x * b.x_axis.dot(n).abs()
+            + self.half.y * b.y_axis.dot(n).abs()
+            + self.half.z * b.z_axis.dot(n).abs();
+        let d = t[0].dot(n);
+        let tolerance = 1e-5 * (t[0].abs().dot(n.abs()) + r);
+        // Along n the box overlaps the plane while d − r <= s·time <= d + r: it enters at
+        // (d − r) / s moving along n, at (d + r) / s moving against it. Compared without
+        // dividing.
+        let reach = (limit + 1e-4) * s;
+        if s > 0.0 {
+            d - r > reach + tolerance
+        } else {
+            d + r < reach - tolerance
+        }
+    }
+
     /// [`test`](Self::test), without the contact point for a box that is not upright and
     /// moving straight down (the search's test; see [`complete`](Self::complete)).
     #[inline]
@@ -227,6 +259,9 @@ impl PreparedSweep {
             let hi = reach.max(Vec3::ZERO) + self.aabb_half + Vec3::splat(1e-4);
             let (tlo, thi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
             if tlo.cmpgt(hi).any() || thi.cmplt(lo).any() {
+                return None;
+            }
+            if self.beyond_plane(&t, limit) {
                 return None;
             }
             narrow::sweep_box_tri_time(&t, &self.basis, self.half, self.dir, limit)
@@ -332,4 +367,79 @@ fn slab(lo: Vec3, hi: Vec3, dir: Vec3, inv: Vec3, limit: f32) -> Option<f32> {
         }
     }
     Some(t0)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Quat;
+
+    use super::*;
+
+    /// Uniform in [-1, 1] (xorshift).
+    fn uniform(mut x: u32) -> impl FnMut() -> f32 {
+        move || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            (x as f32 / u32::MAX as f32) * 2.0 - 1.0
+        }
+    }
+
+    /// The face-plane bound rejects only triangles the 13 axes find nothing on within the
+    /// limit, also with the limit exactly at a hit's time (where one rounding the wrong way
+    /// would lose it), and it rejects often enough to matter.
+    #[test]
+    fn the_plane_bound_never_rejects_a_triangle_the_full_test_finds() {
+        let mut r = uniform(0x2545_f491);
+        let (mut rejected, mut at_limit) = (0, 0);
+        for k in 0..40_000 {
+            let axis = Vec3::new(r(), r(), r()).normalize_or(Vec3::X);
+            // Mostly straight down (the rest sweep's case), tilted up to ~30°; some any way.
+            let dir = if k % 4 == 0 {
+                Vec3::new(r(), r(), r()).normalize_or(Vec3::NEG_Y)
+            } else {
+                Vec3::NEG_Y
+            };
+            let sweep = BoxSweep {
+                center: Vec3::new(r() * 50.0, r() * 5.0, r() * 50.0),
+                half_extents: Vec3::new(
+                    0.03 + r().abs() * 0.1,
+                    0.02 + r().abs() * 0.1,
+                    0.05 + r().abs() * 0.2,
+                ),
+                rotation: Quat::from_axis_angle(axis, r() * 0.5),
+                direction: dir,
+                max_distance: 0.05 + r().abs() * 1.5,
+            };
+            let q = PreparedSweep::new(&sweep).unwrap();
+            let below = sweep.center + dir * (r().abs() * 1.6);
+            let size = if k % 8 == 0 { 20.0 } else { 0.2 };
+            let corners = [0, 1, 2].map(|_| below + Vec3::new(r(), r() * 0.3, r()) * size);
+            let t = narrow::offset(&corners, q.origin);
+            let full = |limit| narrow::sweep_box_tri_time(&t, &q.basis, q.half, q.dir, limit);
+            for limit in [q.max_distance, r().abs() * q.max_distance] {
+                if q.beyond_plane(&t, limit) {
+                    rejected += 1;
+                    assert!(
+                        full(limit).is_none(),
+                        "rejected a hit: {sweep:?} {corners:?} {limit}"
+                    );
+                }
+            }
+            if let Some(h) = full(q.max_distance)
+                && h.toi > 0.0
+            {
+                at_limit += 1;
+                assert!(full(h.toi).is_some());
+                assert!(
+                    !q.beyond_plane(&t, h.toi),
+                    "rejected at its own time: {sweep:?} {corners:?}"
+                );
+            }
+        }
+        assert!(
+            rejected > 5_000 && at_limit > 2_000,
+            "{rejected} rejected, {at_limit} hits"
+        );
+    }
 }
