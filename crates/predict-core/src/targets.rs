@@ -30,10 +30,10 @@ impl Default for FootTarget {
 }
 
 /// Every foot's goal and the pelvis offset, fixed size (no allocation per frame).
-// The pelvis and count come first: a biped's whole record is then the first 128 bytes, the two
-// cache lines a crowd's frame writes.
+// The pelvis and count come first, and the record starts a cache line: a biped's whole record
+// is then the first 128 bytes, the two lines a crowd's frame writes (unaligned, three).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub struct IkTargets {
     /// Offset to add to the animated pelvis, world space (vertical in practice).
     pub pelvis_offset: Vec3,
