@@ -12,7 +12,8 @@
 //! - `seq`: the lift-offs of the crowd's next frame, each on a clone, one after another (warm
 //!   caches, but branches no predictor has learnt);
 //! - `lift`, `flat`: `predict/lift_event` and `predict/lift_event_without_transitions`, the
-//!   same lift-off repeated on 200 clones a round.
+//!   same lift-off repeated on 200 clones a round;
+//! - `frame`: `predict/frame`, one solver's mid-swing frame repeated 2,000 times a round.
 //!
 //! Prints `b/a`, the median over rounds of each round's ratio.
 
@@ -254,6 +255,25 @@ macro_rules! harness {
                     }
                 }
 
+                /// `predict/frame`'s solver and input: the walker after the lift-off, then a
+                /// frame 0.2 s into that swing (repeated, it changes only eased weights).
+                pub fn mid_swing(mut self) -> Frame {
+                    let clips = [&self.clip];
+                    let (ct, legs, root) = &self.at;
+                    let times = [*ct];
+                    let i = input(&clips, &times, legs, *root, DT);
+                    self.before.update(&i, &self.terrain, &self.config).unwrap();
+                    let t = (CYCLE / DT).ceil() * DT + 0.2;
+                    let ct = t % CYCLE;
+                    let mut root = Vec3::new(12.0, 0.0, 4.0) + Vec3::Z * (SPEED * t);
+                    root.y = height(root.x, root.z);
+                    let at = (ct, pose(&self.clip, ct), root);
+                    let times = [ct];
+                    let i = input(&clips, &times, &at.1, root, DT);
+                    self.before.update(&i, &self.terrain, &self.config).unwrap();
+                    Frame { lift: self, at }
+                }
+
                 /// Seconds per lift-off over 200 clones.
                 pub fn batch(&mut self) -> f64 {
                     self.pool = (0..200).map(|_| self.before.clone()).collect();
@@ -266,6 +286,28 @@ macro_rules! harness {
                         black_box(ik.update(&i, &self.terrain, &self.config).unwrap());
                     }
                     start.elapsed().as_secs_f64() / 200.0
+                }
+            }
+
+            /// `predict/frame`: one solver's mid-swing frame, repeated.
+            pub struct Frame {
+                lift: Lift,
+                at: Sampled,
+            }
+
+            impl Frame {
+                /// Seconds per frame over 2,000 updates.
+                pub fn batch(&mut self) -> f64 {
+                    let l = &mut self.lift;
+                    let clips = [&l.clip];
+                    let (ct, legs, root) = &self.at;
+                    let times = [*ct];
+                    let start = std::time::Instant::now();
+                    for _ in 0..2000 {
+                        let i = input(&clips, &times, legs, *root, DT);
+                        black_box(l.before.update(black_box(&i), &l.terrain, &l.config).unwrap());
+                    }
+                    start.elapsed().as_secs_f64() / 2000.0
                 }
             }
         }
@@ -341,8 +383,14 @@ fn main() {
             let r = alternate(rounds, || a.batch(), || b.batch(), || ());
             ("us a lift-off", 1e6, r)
         }
+        "frame" => {
+            let mut a = slot_a::Lift::new(false).mid_swing();
+            let mut b = slot_b::Lift::new(false).mid_swing();
+            let r = alternate(rounds, || a.batch(), || b.batch(), || ());
+            ("ns a frame", 1e9, r)
+        }
         other => {
-            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift or flat");
+            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, flat or frame");
             std::process::exit(2);
         }
     };
