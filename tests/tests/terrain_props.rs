@@ -100,11 +100,13 @@ fn general_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
 proptest! {
     #![proptest_config(config())]
 
+    // The BVH and the brute force run the same narrow phases and keep the same hit of equal
+    // times (the lowest triangle index), so they agree exactly: time, point, normal, triangle.
     #[test]
     fn bvh_matches_brute_force_vertical((mesh, sweeps) in rough_heightfield().prop_flat_map(|m| { let s = vertical_sweeps(&m); (Just(m), s) })) {
         let (bvh, brute) = terrains(&mesh);
         for s in &sweeps {
-            same(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap())?;
+            prop_assert_eq!(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap(), "{:?}", s);
         }
     }
 
@@ -112,7 +114,7 @@ proptest! {
     fn bvh_matches_brute_force_general(mesh in prop_oneof![rough_heightfield(), triangle_soup()], sweeps in general_sweeps()) {
         let (bvh, brute) = terrains(&mesh);
         for s in &sweeps {
-            same(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap())?;
+            prop_assert_eq!(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap(), "{:?}", s);
         }
     }
 
@@ -121,18 +123,14 @@ proptest! {
         let (bvh, brute) = terrains(&mesh);
         for (o, d, l) in rays {
             let ray = Ray::new(Vec3::from_array(o), d, l);
-            let (a, b) = (bvh.cast_ray(&ray).unwrap(), brute.cast_ray(&ray).unwrap());
-            prop_assert_eq!(a.is_some(), b.is_some());
-            if let (Some(a), Some(b)) = (a, b) {
-                prop_assert!((a.distance - b.distance).abs() <= 1e-5);
-            }
+            prop_assert_eq!(bvh.cast_ray(&ray).unwrap(), brute.cast_ray(&ray).unwrap(), "{:?}", ray);
         }
     }
 
     #[test]
     fn ray_batches_equal_single_rays(mesh in prop_oneof![rough_heightfield(), triangle_soup()], origins in prop::collection::vec(prop::array::uniform3(-0.5f32..2.5), 1..=16), reach in 0.0f32..3.0) {
-        // Heightfield rays hit shared edges and corners often: a tie may report either
-        // triangle, at the same distance.
+        // Heightfield rays hit shared edges and corners often: of equal distances every query
+        // keeps the lowest triangle index, so a batch's hit is the single ray's, whole.
         let (bvh, brute) = terrains(&mesh);
         let origins: Vec<Vec3> = origins.into_iter().map(Vec3::from_array).collect();
         let mut out = [None; 16];
@@ -142,11 +140,7 @@ proptest! {
         for (i, &o) in origins.iter().enumerate() {
             let single = bvh.cast_ray(&Ray::new(o, Vec3::NEG_Y, reach)).unwrap();
             for batch in [out[i], oracle[i]] {
-                prop_assert_eq!(batch.is_some(), single.is_some(), "ray {} from {}", i, o);
-                if let (Some(b), Some(s)) = (batch, single) {
-                    prop_assert_eq!(b.distance, s.distance);
-                    prop_assert_eq!(b.point, s.point);
-                }
+                prop_assert_eq!(batch, single, "ray {} from {}", i, o);
             }
             prop_assert_eq!(oracle[i], brute.cast_ray(&Ray::new(o, Vec3::NEG_Y, reach)).unwrap());
         }
@@ -529,5 +523,56 @@ fn bad_input_and_queries_are_refused() {
                 capacity: 2
             }
         );
+    }
+}
+
+/// On level ground every triangle under a box or on a ray's vertex lies at the same height:
+/// the BVH's traversals meet them in their own order, yet every query keeps the hit the brute
+/// force keeps (of equal times, the lowest triangle index), whole.
+#[test]
+fn ties_on_level_ground_resolve_as_the_brute_force_does() {
+    let n = 24;
+    let mut vertices = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            vertices.push(Vec3::new(i as f32 * 0.1, 0.25, j as f32 * 0.1));
+        }
+    }
+    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            triangles.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+            triangles.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+        }
+    }
+    let bvh = TriangleTerrain::new(vertices, triangles).unwrap();
+    let brute = bvh.to_brute_force();
+    for k in 0..400 {
+        let (u, w) = (
+            (k * 37 % 200) as f32 / 100.0 + 0.2,
+            (k * 53 % 200) as f32 / 100.0 + 0.2,
+        );
+        let yaw = k as f32 * 0.7;
+        let vertical =
+            BoxSweep::vertical(Vec3::new(u, 0.6, w), Vec3::new(0.06, 0.05, 0.13), yaw, 1.0);
+        let tilted = BoxSweep {
+            rotation: Quat::from_rotation_x(0.05 * (k % 5) as f32) * vertical.rotation,
+            direction: Vec3::new(0.1 * ((k % 3) as f32 - 1.0), -1.0, 0.0).normalize(),
+            ..vertical
+        };
+        for s in [vertical, tilted] {
+            let hit = bvh.sweep_box(&s).unwrap();
+            assert_eq!(hit, brute.sweep_box(&s).unwrap(), "{s:?}");
+            assert!(hit.is_some());
+        }
+        // A ray down a grid vertex: up to six triangles meet there.
+        let at = Vec3::new((k % n) as f32 * 0.1, 0.6, (k * 7 % n) as f32 * 0.1);
+        let ray = Ray::new(at, Vec3::NEG_Y, 1.0);
+        let hit = bvh.cast_ray(&ray).unwrap();
+        assert_eq!(hit, brute.cast_ray(&ray).unwrap(), "{ray:?}");
+        let mut batch = [None; 1];
+        bvh.cast_rays_down(&[at], 1.0, &mut batch).unwrap();
+        assert_eq!(batch[0], hit);
     }
 }

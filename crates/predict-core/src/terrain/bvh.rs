@@ -648,7 +648,9 @@ impl Terrain for TriangleTerrain {
                         over &= over - 1;
                         let o = origins[r];
                         if let Some((d, back)) = super::narrow::ray_down(&tri_down, o, limits[r])
-                            && best[r].is_none_or(|(bd, _, _)| d < bd)
+                            && best[r].is_none_or(|(bd, _, bt)| {
+                                super::mesh::first((d, tri as u32), (bd, bt))
+                            })
                         {
                             refloor |= o.y - limits[r] <= floor;
                             limits[r] = d;
@@ -911,10 +913,14 @@ impl TriangleTerrain {
                         // reach, before moving the triangle into its frame (conservative: the
                         // narrow phase tests the same bounds exactly).
                         let (blo, bhi) = (lo - offsets[b], hi - offsets[b]);
-                        // With a hit kept, only a strictly higher contact replaces it: a
-                        // triangle reaching no higher (a riser under its tread) cannot.
-                        if (best[b].is_some() && bhi.y <= -half.y - limits[b])
-                            || bhi.y < -half.y - limits[b] - 1e-4
+                        // With a hit kept, only a higher contact (or an equal one of a lower
+                        // index) replaces it: a later triangle reaching no higher (a riser under
+                        // its tread) cannot. Compared as the narrow phase's time (bottom − top),
+                        // rounded as it rounds, so a tie is never taken for lower.
+                        let soonest = -half.y - bhi.y;
+                        if best[b].is_some_and(|o| {
+                            soonest > limits[b] || (soonest == limits[b] && tri as u32 > o.tri)
+                        }) || bhi.y < -half.y - limits[b] - 1e-4
                             || blo.x > half.x + 1e-4
                             || bhi.x < -half.x - 1e-4
                             || blo.z > half.z + 1e-4
@@ -944,7 +950,9 @@ impl TriangleTerrain {
                         }
                         if let Some((toi, inside)) =
                             super::narrow::sweep_down_toi(&t, half, limits[b])
-                            && best[b].is_none_or(|old| toi < old.toi)
+                            && best[b].is_none_or(|old| {
+                                super::mesh::first((toi, tri as u32), (old.toi, old.tri))
+                            })
                         {
                             refloor |= bottoms[b] - limits[b] <= floor;
                             limits[b] = toi;

@@ -61,6 +61,15 @@ impl Mesh {
     }
 }
 
+/// Whether hit `a` (time or distance, triangle index) comes before hit `b`: the nearer, and of
+/// equal times the lower triangle index. Every query keeps the first hit in this order, so the
+/// answer does not depend on the order triangles are met in: the BVH's traversals and the brute
+/// force give the same hit, ties included.
+#[inline]
+pub(crate) fn first(a: (f32, u32), b: (f32, u32)) -> bool {
+    a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
+}
+
 /// A validated box sweep, ready to test nodes and triangles.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PreparedSweep {
@@ -143,15 +152,20 @@ impl PreparedSweep {
             let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
             for tri in triangles {
                 let t = narrow::offset(&mesh.triangle(tri), self.origin);
-                let top = t[0].y.max(t[1].y).max(t[2].y);
-                // Out of reach; or, with a hit kept, reaching no higher than it (only a strictly
-                // nearer hit replaces it).
-                if top < -self.half.y - *limit || (best.is_some() && top <= -self.half.y - *limit) {
+                // The box's bottom meets the triangle's highest corner no sooner than this: the
+                // narrow phase's own time (bottom − highest point over the footprint), and
+                // rounded the same way, so a triangle that ties the hit kept is never below it.
+                let soonest = -self.half.y - t[0].y.max(t[1].y).max(t[2].y);
+                // Out of reach; or, with a hit kept, no nearer and later in the order (only a
+                // nearer hit, or an equal one of a lower index, replaces it).
+                if soonest > *limit
+                    || (soonest == *limit && best.is_some_and(|(_, b)| tri as u32 > b))
+                {
                     continue;
                 }
                 if let Some((toi, inside)) =
                     narrow::sweep_down_toi(&narrow::to_box_frame(&t, ax, az), self.half, *limit)
-                    && best.is_none_or(|(b, _)| toi < b.toi)
+                    && best.is_none_or(|(b, bt)| first((toi, tri as u32), (b.toi, bt)))
                 {
                     *limit = toi;
                     *best = Some((LocalHit::pending(toi, inside, self.half.y), tri as u32));
@@ -162,7 +176,7 @@ impl PreparedSweep {
         // Times of impact and normals; `complete` finds the contact point of the one kept.
         for tri in triangles {
             if let Some(h) = self.test_time(&mesh.triangle(tri), *limit)
-                && best.is_none_or(|(b, _)| h.toi < b.toi)
+                && best.is_none_or(|(b, bt)| first((h.toi, tri as u32), (b.toi, bt)))
             {
                 *limit = h.toi;
                 *best = Some((h, tri as u32));
@@ -318,7 +332,7 @@ impl PreparedRay {
     ) {
         for tri in triangles {
             if let Some((d, back)) = self.test(&mesh.triangle(tri), *limit)
-                && best.is_none_or(|(bd, _, _)| d < bd)
+                && best.is_none_or(|(bd, _, bt)| first((d, tri as u32), (bd, bt)))
             {
                 *limit = d;
                 *best = Some((d, back, tri as u32));

@@ -8,7 +8,10 @@
 //! triangle over the box's footprint; any other sweep runs a separating-axis continuous test (13
 //! axes). The batched queries ([`Terrain::profile`], [`Terrain::profile_times`],
 //! [`Terrain::cast_rays_down`]) answer several sweeps or rays in one traversal, each exactly as
-//! its one-at-a-time form would.
+//! its one-at-a-time form would. Where several triangles are met at exactly the same time (a
+//! box over level ground, a ray down a shared vertex), every query reports the one of the
+//! lowest index in the terrain's own order, whatever order its traversal meets them in: a
+//! [`TriangleTerrain`] gives exactly what [`TriangleTerrain::to_brute_force`] gives.
 //!
 //! ```
 //! use predict_core::glam::Vec3;
@@ -92,8 +95,7 @@ pub trait Terrain {
     ) -> Result<(), TerrainError>;
 
     /// Rays straight down (−Y) from each of `origins`, `max_distance` long, in one traversal:
-    /// what [`cast_ray`](Self::cast_ray) gives for each, into `out[i]` (where two triangles
-    /// meet a ray at exactly the same distance, either may be reported). The default casts them
+    /// what [`cast_ray`](Self::cast_ray) gives for each, into `out[i]`. The default casts them
     /// one by one.
     ///
     /// # Errors

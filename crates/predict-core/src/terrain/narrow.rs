@@ -121,7 +121,7 @@ fn footprint_bounds(t: &Tri, half: Vec3, max_distance: f32) -> Option<(Vec3, Vec
         || hi.x < -half.x
         || lo.z > half.z
         || hi.z < -half.z
-        || hi.y < -half.y - max_distance;
+        || -half.y - hi.y > max_distance;
     (!missed).then_some((lo, hi))
 }
 
@@ -157,7 +157,7 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
         // The same heights as the search's test, so that both agree exactly.
         let (h, l) = footprint_height_range(t, half.x, half.z)?;
         // Out of reach, or wholly above the box: no hit, and no contact to work out.
-        if h < bottom - max_distance || l > top {
+        if bottom - h > max_distance || l > top {
             return None;
         }
         // Contact: the mean of the clipped vertices at the highest height (a face, an edge or
@@ -233,7 +233,7 @@ pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(
         (hi.y, lo.y)
     } else {
         let (h, l) = footprint_height_range(t, half.x, half.z)?;
-        if h < bottom - max_distance {
+        if bottom - h > max_distance {
             return None;
         }
         (h, l)
