@@ -388,16 +388,7 @@ mod tests {
     use glam::Quat;
 
     use super::*;
-
-    /// Uniform in [-1, 1] (xorshift).
-    fn uniform(mut x: u32) -> impl FnMut() -> f32 {
-        move || {
-            x ^= x << 13;
-            x ^= x >> 17;
-            x ^= x << 5;
-            (x as f32 / u32::MAX as f32) * 2.0 - 1.0
-        }
-    }
+    use crate::terrain::narrow::tests::uniform;
 
     /// The face-plane bound rejects only triangles the 13 axes find nothing on within the
     /// limit, also with the limit exactly at a hit's time (where one rounding the wrong way

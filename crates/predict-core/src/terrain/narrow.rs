@@ -596,7 +596,7 @@ pub(crate) fn ray_tri(t: &Tri, dir: Vec3, max_distance: f32) -> Option<(f32, boo
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn floor(y: f32) -> Tri {
@@ -608,7 +608,7 @@ mod tests {
     }
 
     /// Reproducible numbers in `[-1, 1]` (xorshift32) from a non-zero seed.
-    fn uniform(mut x: u32) -> impl FnMut() -> f32 {
+    pub(crate) fn uniform(mut x: u32) -> impl FnMut() -> f32 {
         move || {
             x ^= x << 13;
             x ^= x >> 17;
