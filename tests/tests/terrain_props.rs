@@ -6,8 +6,8 @@ use parry3d::query::{ShapeCastOptions, cast_shapes};
 use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::terrain::{
-    BoxSweep, BruteForceTerrain, HitStatus, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, SweepHit,
-    Terrain, TriangleTerrain,
+    BoxSweep, BruteForceTerrain, HitStatus, MAX_RAY_BATCH, PATCH_TRIANGLES, ProfileHit,
+    ProfileQuery, Ray, SweepHit, Terrain, TrianglePatch, TriangleTerrain,
 };
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
@@ -177,6 +177,52 @@ proptest! {
         }
         prop_assert!(out[count..].iter().all(Option::is_none));
         prop_assert!(times[count..].iter().all(Option::is_none));
+    }
+
+    /// A patch gathered around a spot answers every sweep and ray batch its box covers exactly
+    /// as the terrain does (the same triangle of equal hits too), and declines the rest.
+    #[test]
+    fn a_patch_answers_as_its_terrain(mesh in prop_oneof![rough_heightfield(), triangle_soup()], corner in prop::array::uniform3(-0.2f32..1.5), size in prop::array::uniform3(0.05f32..1.2), sweeps in general_sweeps(), origins in prop::collection::vec(prop::array::uniform3(-0.2f32..2.5), 1..=MAX_RAY_BATCH), reach in 0.0f32..1.5) {
+        let (bvh, _) = terrains(&mesh);
+        let (min, max) = (Vec3::from_array(corner), Vec3::from_array(corner) + Vec3::from_array(size));
+        let mut patch = TrianglePatch::new();
+        if !bvh.gather(min, max, &mut patch) {
+            // Only when more triangles meet the box than a patch holds; it covers nothing then.
+            prop_assert!(patch.is_empty());
+            prop_assert!(patch.sweep_box(&sweeps[0]).is_none());
+            return Ok(());
+        }
+        // Upright sweeps and rays made to fit inside the box (the landing's case): always
+        // covered. The random sweeps as they are: answered where covered, declined elsewhere.
+        let span = max - min;
+        let at = |p: Vec3, lo: Vec3, hi: Vec3| lo + (p / 2.5).clamp(Vec3::ZERO, Vec3::ONE) * (hi - lo);
+        for s in &sweeps {
+            let half = Vec3::new(span.x.min(span.z) * 0.2, span.y * 0.1, span.x.min(span.z) * 0.2);
+            let down = span.y * 0.5;
+            // Its yawed bounds are at most half·√2 across in x and z.
+            let r = (half.x * half.x + half.z * half.z).sqrt() + 1e-3;
+            let c = at(s.center, Vec3::new(min.x + r, min.y + half.y + down + 1e-3, min.z + r), Vec3::new(max.x - r, max.y - half.y - 1e-3, max.z - r));
+            let yaw = s.rotation.to_euler(predict_core::glam::EulerRot::YXZ).0;
+            let upright = BoxSweep::vertical(c, half, yaw, down);
+            let hit = patch.sweep_box(&upright);
+            prop_assert!(hit.is_some(), "an upright sweep inside the box declined: {:?}", upright);
+            prop_assert_eq!(hit.unwrap().unwrap(), bvh.sweep_box(&upright).unwrap(), "{:?}", upright);
+            if let Some(hit) = patch.sweep_box(s) {
+                prop_assert_eq!(hit.unwrap(), bvh.sweep_box(s).unwrap(), "{:?}", s);
+            }
+        }
+        let reach = reach.min(span.y * 0.9);
+        let origins: Vec<Vec3> = origins.into_iter().map(|o| at(Vec3::from_array(o), Vec3::new(min.x, min.y + reach, min.z) + 1e-3, max - 1e-3)).collect();
+        let mut from_patch = [None; MAX_RAY_BATCH];
+        let done = patch.cast_rays_down(&origins, reach, &mut from_patch);
+        prop_assert!(done.is_some(), "rays inside the box declined");
+        done.unwrap().unwrap();
+        let mut from_bvh = [None; MAX_RAY_BATCH];
+        bvh.cast_rays_down(&origins, reach, &mut from_bvh).unwrap();
+        prop_assert_eq!(from_patch, from_bvh);
+        // Past the box: declined.
+        let beyond = Ray::new(max + Vec3::ONE, Vec3::NEG_Y, 0.5);
+        prop_assert!(patch.cast_rays_down(&[beyond.origin], 0.5, &mut from_patch).is_none());
     }
 
     /// Clipping (vertical path) and separating axes (the same sweep seen in a rotated world) are
@@ -575,4 +621,46 @@ fn ties_on_level_ground_resolve_as_the_brute_force_does() {
         bvh.cast_rays_down(&[at], 1.0, &mut batch).unwrap();
         assert_eq!(batch[0], hit);
     }
+}
+
+/// A box that more triangles meet than a patch holds is not gathered, and the patch covers
+/// nothing; one within the limit is, whole.
+#[test]
+fn a_patch_holds_what_it_can_or_nothing() {
+    let n = 20;
+    let mut vertices = Vec::new();
+    for i in 0..=n {
+        for j in 0..=n {
+            vertices.push(Vec3::new(i as f32 * 0.05, 0.0, j as f32 * 0.05));
+        }
+    }
+    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            triangles.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+            triangles.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+        }
+    }
+    let terrain = TriangleTerrain::new(vertices, triangles).unwrap();
+    let mut patch = TrianglePatch::new();
+    assert!(!terrain.gather(Vec3::splat(-1.0), Vec3::splat(2.0), &mut patch));
+    assert!(patch.is_empty());
+    let sweep = BoxSweep::vertical(Vec3::new(0.5, 0.2, 0.5), Vec3::splat(0.02), 0.0, 0.5);
+    assert!(patch.sweep_box(&sweep).is_none());
+    // A 0.12 m square at the centre: 4 × 4 cells and their neighbours' bounds.
+    assert!(terrain.gather(
+        Vec3::new(0.44, -0.5, 0.44),
+        Vec3::new(0.56, 0.5, 0.56),
+        &mut patch
+    ));
+    assert!(
+        patch.len() > 8 && patch.len() <= PATCH_TRIANGLES,
+        "{}",
+        patch.len()
+    );
+    assert_eq!(
+        patch.sweep_box(&sweep).unwrap().unwrap(),
+        terrain.sweep_box(&sweep).unwrap()
+    );
 }

@@ -5,7 +5,10 @@ use glam::Vec3;
 use super::Rejection;
 use super::hull::UpperHull;
 use crate::config::PredictConfig;
-use crate::terrain::{BoxSweep, HitStatus, SweepHit, Terrain};
+use crate::terrain::{
+    BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit, Terrain, TerrainError,
+    TrianglePatch,
+};
 
 /// Points sampled along the sole to rest the foot on the ground.
 const REST_SAMPLES: usize = 5;
@@ -202,6 +205,96 @@ pub fn find_landing<T: Terrain + ?Sized>(
         query.yaw,
         2.0 * vth,
     );
+    // One walk of the terrain's tree for the sweep and the rays that rest the sole, which lie
+    // in its footprint and reach at most `2·vth` below its lowest: every triangle there, copied
+    // once (a millimetre wider than the sweep's bounds, for rounding). What the patch does not
+    // cover (a retry from higher up, the tilted sweep) still goes to the terrain.
+    let (sin, cos) = (
+        crate::math::sin(query.yaw).abs(),
+        crate::math::cos(query.yaw).abs(),
+    );
+    let reach = Vec3::new(
+        cos * half.x + sin * half.z,
+        0.0,
+        sin * half.x + cos * half.z,
+    ) + Vec3::splat(1e-3);
+    let mut patch = TrianglePatch::new();
+    let gathered = terrain.gather(
+        Vec3::new(centre_xz.x, start_bottom - 4.0 * vth, centre_xz.z) - reach,
+        Vec3::new(centre_xz.x, start_bottom + 2.0 * half.y, centre_xz.z) + reach,
+        &mut patch,
+    );
+    let local = Local {
+        terrain,
+        patch: gathered.then_some(&patch),
+    };
+    land(&local, &sweep, query, config, trace)
+}
+
+/// The terrain as a landing asks it: the sweeps and rays the patch gathered around the landing
+/// covers from the patch (the very answers the terrain gives), the rest from the terrain.
+struct Local<'a, T: Terrain + ?Sized> {
+    terrain: &'a T,
+    patch: Option<&'a TrianglePatch>,
+}
+
+impl<T: Terrain + ?Sized> Terrain for Local<'_, T> {
+    fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
+        match self.patch.and_then(|p| p.sweep_box(sweep)) {
+            Some(hit) => hit,
+            None => self.terrain.sweep_box(sweep),
+        }
+    }
+
+    fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
+        self.terrain.cast_ray(ray)
+    }
+
+    fn profile(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<SweepHit>],
+    ) -> Result<(), TerrainError> {
+        self.terrain.profile(query, out)
+    }
+
+    fn cast_rays_down(
+        &self,
+        origins: &[Vec3],
+        max_distance: f32,
+        out: &mut [Option<RayHit>],
+    ) -> Result<(), TerrainError> {
+        match self
+            .patch
+            .and_then(|p| p.cast_rays_down(origins, max_distance, out))
+        {
+            Some(done) => done,
+            None => self.terrain.cast_rays_down(origins, max_distance, out),
+        }
+    }
+
+    fn profile_times(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
+        self.terrain.profile_times(query, out)
+    }
+}
+
+/// [`find_landing`] from its first sweep on.
+fn land<T: Terrain + ?Sized>(
+    terrain: &T,
+    sweep: &BoxSweep,
+    query: &LandingQuery,
+    config: &PredictConfig,
+    trace: &mut LandingTrace,
+) -> Result<Landing, Rejection> {
+    let sweep = *sweep;
+    let half = sweep.half_extents;
+    let vth = config.vertical_trace_height;
+    let raw_sole = query.ankle_world.y - config.foot_height_modify;
+    let start_bottom = raw_sole + vth;
     trace.sweep = Some(sweep);
     let hit = terrain.sweep_box(&sweep).map_err(|_| Rejection::Query)?;
     trace.hit = hit;

@@ -549,6 +549,44 @@ impl Terrain for TriangleTerrain {
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
     }
 
+    fn gather(&self, min: Vec3, max: Vec3, patch: &mut super::TrianglePatch) -> bool {
+        patch.start(min, max);
+        if self.nodes.is_empty() {
+            patch.finish();
+            return true;
+        }
+        let grow = Vec3::splat(1e-4);
+        let (lo, hi) = (min - grow, max + grow);
+        let meets = |a: Vec3, b: Vec3| a.cmple(hi).all() && b.cmpge(lo).all();
+        let mut stack: Stack<u32> = Stack::new();
+        if meets(self.node(0).min, self.node(0).max) {
+            stack.push(0);
+        }
+        while let Some(i) = stack.pop() {
+            let node = self.node(i);
+            if node.count > 0 {
+                for tri in self.leaf(node) {
+                    let c = self.mesh.triangle(tri);
+                    if meets(c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+                        && !patch.push(c, tri as u32)
+                    {
+                        patch.abandon();
+                        return false;
+                    }
+                }
+                continue;
+            }
+            for (c, child) in self.children(node).rev() {
+                if meets(child.min, child.max) {
+                    stack.push(c);
+                    self.touch(c);
+                }
+            }
+        }
+        patch.finish();
+        true
+    }
+
     fn cast_rays_down(
         &self,
         origins: &[Vec3],

@@ -61,6 +61,19 @@ impl Mesh {
     }
 }
 
+/// Triangles by index, world-space corners: a terrain's mesh, or a patch gathered from one.
+pub(crate) trait Triangles {
+    /// The corners of triangle `i`.
+    fn corners(&self, i: usize) -> [Vec3; 3];
+}
+
+impl Triangles for Mesh {
+    #[inline]
+    fn corners(&self, i: usize) -> [Vec3; 3] {
+        self.triangle(i)
+    }
+}
+
 /// Whether hit `a` (time or distance, triangle index) comes before hit `b`: the nearer, and of
 /// equal times the lower triangle index. Every query keeps the first hit in this order, so the
 /// answer does not depend on the order triangles are met in: the BVH's traversals and the brute
@@ -132,6 +145,15 @@ impl PreparedSweep {
         slab(lo, hi, self.dir, self.inv_dir, limit)
     }
 
+    /// The world bounds of the whole sweep: the box's bounds at its start and at its reach.
+    pub(crate) fn swept_bounds(&self) -> (Vec3, Vec3) {
+        let reach = self.dir * self.max_distance;
+        (
+            self.origin + reach.min(Vec3::ZERO) - self.aabb_half,
+            self.origin + reach.max(Vec3::ZERO) + self.aabb_half,
+        )
+    }
+
     /// The box's horizontal axes and half extents, for testing in its own frame.
     pub(crate) fn frame(&self) -> (Vec3, Vec3, Vec3) {
         (self.basis.x_axis, self.basis.z_axis, self.half)
@@ -142,7 +164,7 @@ impl PreparedSweep {
     #[inline]
     pub(crate) fn nearest_in(
         &self,
-        mesh: &Mesh,
+        mesh: &impl Triangles,
         triangles: core::ops::Range<usize>,
         limit: &mut f32,
         best: &mut Option<(LocalHit, u32)>,
@@ -151,7 +173,7 @@ impl PreparedSweep {
             // Times of impact only; `complete` works out the contact of the one kept.
             let (ax, az) = (self.basis.x_axis, self.basis.z_axis);
             for tri in triangles {
-                let t = narrow::offset(&mesh.triangle(tri), self.origin);
+                let t = narrow::offset(&mesh.corners(tri), self.origin);
                 // The box's bottom meets the triangle's highest corner no sooner than this: the
                 // narrow phase's own time (bottom − highest point over the footprint), and
                 // rounded the same way, so a triangle that ties the hit kept is never below it.
@@ -175,7 +197,7 @@ impl PreparedSweep {
         }
         // Times of impact and normals; `complete` finds the contact point of the one kept.
         for tri in triangles {
-            if let Some(h) = self.test_time(&mesh.triangle(tri), *limit)
+            if let Some(h) = self.test_time(&mesh.corners(tri), *limit)
                 && best.is_none_or(|(b, bt)| first((h.toi, tri as u32), (b.toi, bt)))
             {
                 *limit = h.toi;
@@ -188,18 +210,18 @@ impl PreparedSweep {
     #[inline]
     pub(crate) fn complete(
         &self,
-        mesh: &Mesh,
+        mesh: &impl Triangles,
         best: Option<(LocalHit, u32)>,
     ) -> Option<(LocalHit, u32)> {
         let (h, tri) = best?;
         if !self.vertical {
-            let t = narrow::offset(&mesh.triangle(tri as usize), self.origin);
+            let t = narrow::offset(&mesh.corners(tri as usize), self.origin);
             let point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
             return Some((LocalHit { point, ..h }, tri));
         }
         // The full test again, bounded by the time found: the same hit, with its contact.
         let full = self
-            .test(&mesh.triangle(tri as usize), h.toi)
+            .test(&mesh.corners(tri as usize), h.toi)
             .map_or(h, |f| LocalHit {
                 toi: h.toi,
                 start_inside: h.start_inside,
@@ -325,13 +347,13 @@ impl PreparedRay {
     #[inline]
     pub(crate) fn nearest_in(
         &self,
-        mesh: &Mesh,
+        mesh: &impl Triangles,
         triangles: core::ops::Range<usize>,
         limit: &mut f32,
         best: &mut Option<(f32, bool, u32)>,
     ) {
         for tri in triangles {
-            if let Some((d, back)) = self.test(&mesh.triangle(tri), *limit)
+            if let Some((d, back)) = self.test(&mesh.corners(tri), *limit)
                 && best.is_none_or(|(bd, _, bt)| first((d, tri as u32), (bd, bt)))
             {
                 *limit = d;
@@ -348,8 +370,14 @@ impl PreparedRay {
         narrow::ray_tri(&narrow::offset(corners, self.origin), self.dir, limit)
     }
 
-    pub(crate) fn hit(&self, mesh: &Mesh, distance: f32, back_face: bool, triangle: u32) -> RayHit {
-        let n = narrow::face_normal(&mesh.triangle(triangle as usize)).normalize_or(Vec3::Y);
+    pub(crate) fn hit(
+        &self,
+        mesh: &impl Triangles,
+        distance: f32,
+        back_face: bool,
+        triangle: u32,
+    ) -> RayHit {
+        let n = narrow::face_normal(&mesh.corners(triangle as usize)).normalize_or(Vec3::Y);
         RayHit {
             distance,
             point: self.origin + self.dir * distance,

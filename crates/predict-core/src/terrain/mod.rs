@@ -53,6 +53,7 @@ mod bvh;
 mod gltf_load;
 mod mesh;
 mod narrow;
+mod patch;
 mod query;
 
 use core::fmt;
@@ -63,6 +64,7 @@ pub use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
 pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
+pub use patch::{PATCH_TRIANGLES, TrianglePatch};
 pub use query::{
     BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, RayHit,
     SweepHit,
@@ -112,6 +114,17 @@ pub trait Terrain {
             *o = self.cast_ray(&Ray::new(origin, Vec3::NEG_Y, max_distance))?;
         }
         Ok(())
+    }
+
+    /// Copies every triangle whose bounds meet the box `min..=max` (grown by a hair) into
+    /// `patch`, which then answers the sweeps and downward rays that box covers exactly as this
+    /// terrain would ([`TrianglePatch`]), for several queries at one spot from one walk of the
+    /// tree. `false` (the patch left covering nothing) when more triangles meet the box than a
+    /// patch holds, or when the terrain does not gather (the default): ask the terrain itself.
+    fn gather(&self, min: Vec3, max: Vec3, patch: &mut TrianglePatch) -> bool {
+        let _ = (min, max);
+        patch.abandon();
+        false
     }
 
     /// As [`profile`](Self::profile), with each hit's time of impact, status and triangle only:

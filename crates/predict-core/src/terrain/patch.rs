@@ -1,0 +1,194 @@
+//! A terrain's triangles around one spot, gathered once for several queries there.
+
+use glam::Vec3;
+
+use super::TerrainError;
+use super::mesh::{PreparedRay, PreparedSweep, Triangles, first};
+use super::narrow;
+use super::query::{BoxSweep, MAX_RAY_BATCH, Ray, RayHit, SweepHit, validate_ray_batch};
+
+/// Most triangles a [`TrianglePatch`] holds.
+pub const PATCH_TRIANGLES: usize = 64;
+
+/// Every triangle of a terrain whose bounds meet a box, copied out of it by
+/// [`Terrain::gather`](super::Terrain::gather), so that several queries within that box (a
+/// landing's sweep and the rays that rest the sole) are answered without walking the terrain's
+/// tree again. A query the box covers gets exactly the terrain's answer (the same hit of equal
+/// times too: the lowest triangle index); one it does not cover gets `None`, for the caller to
+/// ask the terrain. Fixed size, no allocation.
+#[derive(Clone, Debug)]
+pub struct TrianglePatch {
+    corners: [[Vec3; 3]; PATCH_TRIANGLES],
+    /// Each triangle's index in the terrain, ascending.
+    index: [u32; PATCH_TRIANGLES],
+    len: usize,
+    min: Vec3,
+    max: Vec3,
+}
+
+impl Default for TrianglePatch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Triangles for TrianglePatch {
+    #[inline]
+    fn corners(&self, i: usize) -> [Vec3; 3] {
+        self.corners[i]
+    }
+}
+
+impl TrianglePatch {
+    /// An empty patch that covers nothing.
+    #[must_use]
+    pub fn new() -> Self {
+        Self {
+            corners: [[Vec3::ZERO; 3]; PATCH_TRIANGLES],
+            index: [0; PATCH_TRIANGLES],
+            len: 0,
+            min: Vec3::INFINITY,
+            max: Vec3::NEG_INFINITY,
+        }
+    }
+
+    /// How many triangles it holds.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether it holds no triangle.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Empties the patch for the box `min..=max` (a terrain's `gather` then pushes into it).
+    pub(crate) fn start(&mut self, min: Vec3, max: Vec3) {
+        (self.len, self.min, self.max) = (0, min, max);
+    }
+
+    /// Empties the patch and makes it cover nothing (a gather that could not finish).
+    pub(crate) fn abandon(&mut self) {
+        self.start(Vec3::INFINITY, Vec3::NEG_INFINITY);
+    }
+
+    /// Adds triangle `index` of the terrain; `false` when the patch is full.
+    pub(crate) fn push(&mut self, corners: [Vec3; 3], index: u32) -> bool {
+        if self.len == PATCH_TRIANGLES {
+            return false;
+        }
+        self.corners[self.len] = corners;
+        self.index[self.len] = index;
+        self.len += 1;
+        true
+    }
+
+    /// Puts the triangles in the terrain's order (queries keep the lowest index of equal hits,
+    /// and work in the patch's own order).
+    pub(crate) fn finish(&mut self) {
+        for i in 1..self.len {
+            let mut j = i;
+            while j > 0 && self.index[j - 1] > self.index[j] {
+                self.index.swap(j - 1, j);
+                self.corners.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+
+    /// Whether the box `lo..=hi` lies within the patch's.
+    fn covers(&self, lo: Vec3, hi: Vec3) -> bool {
+        lo.cmpge(self.min).all() && hi.cmple(self.max).all()
+    }
+
+    /// [`Terrain::sweep_box`](super::Terrain::sweep_box) from the patch, or `None` when the
+    /// sweep reaches past the patch's box.
+    ///
+    /// # Errors
+    /// As the terrain's (inside the `Some`).
+    pub fn sweep_box(&self, sweep: &BoxSweep) -> Option<Result<Option<SweepHit>, TerrainError>> {
+        let q = match PreparedSweep::new(sweep) {
+            Ok(q) => q,
+            Err(e) => return Some(Err(e)),
+        };
+        let (lo, hi) = q.swept_bounds();
+        if !self.covers(lo, hi) {
+            return None;
+        }
+        let (mut best, mut limit) = (None, q.max_distance);
+        q.nearest_in(self, 0..self.len, &mut limit, &mut best);
+        let best = q.complete(self, best);
+        Some(Ok(best.map(|(h, slot)| {
+            SweepHit::from_local(&h, q.origin, self.index[slot as usize])
+        })))
+    }
+
+    /// [`Terrain::cast_rays_down`](super::Terrain::cast_rays_down) from the patch, or `None`
+    /// when a ray reaches past the patch's box.
+    ///
+    /// # Errors
+    /// As the terrain's (inside the `Some`).
+    pub fn cast_rays_down(
+        &self,
+        origins: &[Vec3],
+        max_distance: f32,
+        out: &mut [Option<RayHit>],
+    ) -> Option<Result<(), TerrainError>> {
+        if let Err(e) = validate_ray_batch(origins, max_distance, out.len()) {
+            return Some(Err(e));
+        }
+        let down = Vec3::Y * max_distance;
+        if !origins.iter().all(|&o| self.covers(o - down, o)) {
+            return None;
+        }
+        let k = origins.len();
+        let mut limits = [max_distance; MAX_RAY_BATCH];
+        let mut best: [Option<(f32, bool, u32)>; MAX_RAY_BATCH] = [None; MAX_RAY_BATCH];
+        let grow = 1e-4;
+        for slot in 0..self.len {
+            let c = self.corners[slot];
+            let Some(tri) = narrow::down_tri(&c) else {
+                continue; // vertical: no ray straight down meets it (as `cast_ray` finds)
+            };
+            let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+            for r in 0..k {
+                let o = origins[r];
+                // Off the triangle's bounds (a hair of slack: the exact test decides).
+                if o.x < lo.x - grow
+                    || o.x > hi.x + grow
+                    || o.z < lo.z - grow
+                    || o.z > hi.z + grow
+                    || o.y + grow < lo.y
+                    || o.y - limits[r] - grow > hi.y
+                {
+                    continue;
+                }
+                if let Some((d, back)) = narrow::ray_down(&tri, o, limits[r])
+                    && best[r].is_none_or(|(bd, _, bs)| first((d, slot as u32), (bd, bs)))
+                {
+                    limits[r] = d;
+                    best[r] = Some((d, back, slot as u32));
+                }
+            }
+        }
+        for r in 0..k {
+            out[r] = match best[r] {
+                Some((d, back, slot)) => {
+                    let ray =
+                        match PreparedRay::new(&Ray::new(origins[r], Vec3::NEG_Y, max_distance)) {
+                            Ok(ray) => ray,
+                            Err(e) => return Some(Err(e)),
+                        };
+                    Some(RayHit {
+                        triangle: self.index[slot as usize],
+                        ..ray.hit(self, d, back, slot)
+                    })
+                }
+                None => None,
+            };
+        }
+        Some(Ok(()))
+    }
+}
