@@ -11,8 +11,8 @@
 //!   `crowd/10k_60hz` does;
 //! - `seq`: the lift-offs of the crowd's next frame, each on a clone, one after another (warm
 //!   caches, but branches no predictor has learnt);
-//! - `lift`, `flat`: `predict/lift_event` and `predict/lift_event_without_transitions`, the
-//!   same lift-off repeated on 200 clones a round;
+//! - `lift`, `flat`, `stairs`: `predict/lift_event`, `predict/lift_event_without_transitions`
+//!   and `predict/lift_event_stairs`, the same lift-off repeated on 200 clones a round;
 //! - `frame`: `predict/frame`, one solver's mid-swing frame repeated 2,000 times a round.
 //!
 //! Prints `b/a`, the median over rounds of each round's ratio.
@@ -35,7 +35,8 @@ macro_rules! harness {
                 include!("workload.rs");
             }
             use workload::{
-                CYCLE, SPEED, crowd_walker, frame_input as input, height, heightfield, pose, walk,
+                CYCLE, SPEED, crowd_walker, frame_input as input, height, heightfield, pose,
+                stairs, stairs_height, walk,
             };
 
             const DT: f32 = 1.0 / 60.0;
@@ -220,18 +221,22 @@ macro_rules! harness {
             }
 
             impl Lift {
-                pub fn new(flat: bool) -> Self {
+                /// `flat`: without transition sweeps; `on_stairs`: `lift_event_stairs`'s.
+                pub fn new(flat: bool, on_stairs: bool) -> Self {
                     let clip = walk();
                     let mut config = PredictConfig::default();
                     if flat {
                         config.transition_sub_section_length = 100.0;
                     }
-                    let terrain = heightfield(257);
-                    let start = Vec3::new(12.0, 0.0, 4.0);
+                    let (terrain, start, ground): (_, _, fn(f32, f32) -> f32) = if on_stairs {
+                        (stairs(), Vec3::new(0.1, 0.0, 0.0), stairs_height)
+                    } else {
+                        (heightfield(257), Vec3::new(12.0, 0.0, 4.0), height)
+                    };
                     let at = |t: f32| {
                         let ct = t % CYCLE;
                         let mut root = start + Vec3::Z * (SPEED * t);
-                        root.y = height(root.x, root.z);
+                        root.y = ground(root.x, root.z);
                         (ct, pose(&clip, ct), root)
                     };
                     let mut before = FootIk::new(2);
@@ -377,20 +382,23 @@ fn main() {
             let r = alternate(rounds, || a.pass(), || b.pass(), || ());
             ("us a lift-off", 1e6, r)
         }
-        "lift" | "flat" => {
-            let flat = mode == "flat";
-            let (mut a, mut b) = (slot_a::Lift::new(flat), slot_b::Lift::new(flat));
+        "lift" | "flat" | "stairs" => {
+            let (flat, on_stairs) = (mode == "flat", mode == "stairs");
+            let (mut a, mut b) = (
+                slot_a::Lift::new(flat, on_stairs),
+                slot_b::Lift::new(flat, on_stairs),
+            );
             let r = alternate(rounds, || a.batch(), || b.batch(), || ());
             ("us a lift-off", 1e6, r)
         }
         "frame" => {
-            let mut a = slot_a::Lift::new(false).mid_swing();
-            let mut b = slot_b::Lift::new(false).mid_swing();
+            let mut a = slot_a::Lift::new(false, false).mid_swing();
+            let mut b = slot_b::Lift::new(false, false).mid_swing();
             let r = alternate(rounds, || a.batch(), || b.batch(), || ());
             ("ns a frame", 1e9, r)
         }
         other => {
-            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, flat or frame");
+            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, flat, stairs or frame");
             std::process::exit(2);
         }
     };

@@ -137,3 +137,52 @@ pub(crate) fn crowd_walker(i: usize) -> (Vec3, f32) {
         (i as f32 * 0.377) % CYCLE,
     )
 }
+
+/// Stairs up from z = 2 m: 15 cm risers, 28 cm treads, 6 m wide; the game-level case of big
+/// flat faces (the heightfield is the worst case: every face sloped, small triangles).
+pub(crate) fn stairs_height(_x: f32, z: f32) -> f32 {
+    if z < 2.0 {
+        0.0
+    } else {
+        (((z - 2.0) / 0.28).floor() + 1.0).min(30.0) * 0.15
+    }
+}
+
+pub(crate) fn stairs() -> TriangleTerrain {
+    let (x0, x1) = (-3.0, 3.0);
+    let mut v = Vec::new();
+    let mut t = Vec::new();
+    let mut quad = |a: Vec3, b: Vec3, c: Vec3, d: Vec3| {
+        let i = v.len() as u32;
+        v.extend([a, b, c, d]);
+        t.push([i, i + 1, i + 2]);
+        t.push([i, i + 2, i + 3]);
+    };
+    let mut z = -2.0f32;
+    let mut h = 0.0f32;
+    for k in 0..=30 {
+        let next = 2.0 + 0.28 * k as f32;
+        quad(
+            Vec3::new(x0, h, z),
+            Vec3::new(x0, h, next),
+            Vec3::new(x1, h, next),
+            Vec3::new(x1, h, z),
+        );
+        let up = h + 0.15;
+        quad(
+            Vec3::new(x0, h, next),
+            Vec3::new(x0, up, next),
+            Vec3::new(x1, up, next),
+            Vec3::new(x1, h, next),
+        );
+        z = next;
+        h = up;
+    }
+    quad(
+        Vec3::new(x0, h, z),
+        Vec3::new(x0, h, z + 4.0),
+        Vec3::new(x1, h, z + 4.0),
+        Vec3::new(x1, h, z),
+    );
+    TriangleTerrain::new(v, t).unwrap()
+}
