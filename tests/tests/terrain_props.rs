@@ -572,16 +572,12 @@ fn bad_input_and_queries_are_refused() {
     }
 }
 
-/// On level ground every triangle under a box or on a ray's vertex lies at the same height:
-/// the BVH's traversals meet them in their own order, yet every query keeps the hit the brute
-/// force keeps (of equal times, the lowest triangle index), whole.
-#[test]
-fn ties_on_level_ground_resolve_as_the_brute_force_does() {
-    let n = 24;
+/// `n` × `n` square cells of `size` metres at height `y` from the origin, two triangles each.
+fn level_grid(n: usize, size: f32, y: f32) -> TriangleTerrain {
     let mut vertices = Vec::new();
     for i in 0..=n {
         for j in 0..=n {
-            vertices.push(Vec3::new(i as f32 * 0.1, 0.25, j as f32 * 0.1));
+            vertices.push(Vec3::new(i as f32 * size, y, j as f32 * size));
         }
     }
     let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
@@ -592,7 +588,16 @@ fn ties_on_level_ground_resolve_as_the_brute_force_does() {
             triangles.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
         }
     }
-    let bvh = TriangleTerrain::new(vertices, triangles).unwrap();
+    TriangleTerrain::new(vertices, triangles).unwrap()
+}
+
+/// On level ground every triangle under a box or on a ray's vertex lies at the same height:
+/// the BVH's traversals meet them in their own order, yet every query keeps the hit the brute
+/// force keeps (of equal times, the lowest triangle index), whole.
+#[test]
+fn ties_on_level_ground_resolve_as_the_brute_force_does() {
+    let n = 24;
+    let bvh = level_grid(n, 0.1, 0.25);
     let brute = bvh.to_brute_force();
     for k in 0..400 {
         let (u, w) = (
@@ -627,22 +632,7 @@ fn ties_on_level_ground_resolve_as_the_brute_force_does() {
 /// nothing; one within the limit is, whole.
 #[test]
 fn a_patch_holds_what_it_can_or_nothing() {
-    let n = 20;
-    let mut vertices = Vec::new();
-    for i in 0..=n {
-        for j in 0..=n {
-            vertices.push(Vec3::new(i as f32 * 0.05, 0.0, j as f32 * 0.05));
-        }
-    }
-    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
-    let mut triangles = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            triangles.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
-            triangles.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
-        }
-    }
-    let terrain = TriangleTerrain::new(vertices, triangles).unwrap();
+    let terrain = level_grid(20, 0.05, 0.0);
     let mut patch = TrianglePatch::new();
     assert!(!terrain.gather(Vec3::splat(-1.0), Vec3::splat(2.0), &mut patch));
     assert!(patch.is_empty());
