@@ -224,11 +224,56 @@ pub fn find_landing<T: Terrain + ?Sized>(
         Vec3::new(centre_xz.x, start_bottom + 2.0 * half.y, centre_xz.z) + reach,
         &mut patch,
     );
-    let local = Local {
+    let terrain = &Local {
         terrain,
         patch: gathered.then_some(&patch),
     };
-    land(&local, &sweep, query, config, trace)
+    trace.sweep = Some(sweep);
+    let hit = terrain.sweep_box(&sweep).map_err(|_| Rejection::Query)?;
+    trace.hit = hit;
+    let (sole, normal) = match hit {
+        None => return Err(Rejection::NoLandingHit),
+        Some(h) if h.status == HitStatus::Clear => (start_bottom - h.time_of_impact, h.normal),
+        Some(_) => {
+            // Started inside: the real top surface is hidden. Look again from high above.
+            let lift = config.enable_trace_height;
+            let retry = BoxSweep {
+                center: sweep.center + lift,
+                max_distance: lift.y.max(0.0) + 2.0 * vth,
+                ..sweep
+            };
+            trace.retry = Some(retry);
+            let h = terrain.sweep_box(&retry).map_err(|_| Rejection::Query)?;
+            trace.retry_hit = h;
+            match h {
+                Some(h) if h.status == HitStatus::Clear => {
+                    (retry.center.y - half.y - h.time_of_impact, h.normal)
+                }
+                _ => return Err(Rejection::NoLandingHit),
+            }
+        }
+    };
+    let contact = trace.retry_hit.or(trace.hit).map_or(
+        Vec3::new(query.ankle_world.x, sole, query.ankle_world.z),
+        |h| h.point,
+    );
+    let (ground, normal) = rest_foot(terrain, query, sole, contact, normal, half, config);
+    if ground - raw_sole > vth {
+        return Err(Rejection::LandingTooHigh {
+            height: ground - raw_sole,
+        });
+    }
+    if raw_sole - ground > vth {
+        return Err(Rejection::NoLandingHit);
+    }
+    // The ankle sits `foot_height_modify` above the sole along the ground normal (as ALS does).
+    let a = query.ankle_world;
+    let ankle_target = Vec3::new(a.x, ground, a.z) + normal * config.foot_height_modify;
+    Ok(Landing {
+        sole_height: ground,
+        ankle_target,
+        normal,
+    })
 }
 
 /// The terrain as a landing asks it: the sweeps and rays the patch gathered around the landing
@@ -280,65 +325,4 @@ impl<T: Terrain + ?Sized> Terrain for Local<'_, T> {
     ) -> Result<(), TerrainError> {
         self.terrain.profile_times(query, out)
     }
-}
-
-/// [`find_landing`] from its first sweep on.
-fn land<T: Terrain + ?Sized>(
-    terrain: &T,
-    sweep: &BoxSweep,
-    query: &LandingQuery,
-    config: &PredictConfig,
-    trace: &mut LandingTrace,
-) -> Result<Landing, Rejection> {
-    let sweep = *sweep;
-    let half = sweep.half_extents;
-    let vth = config.vertical_trace_height;
-    let raw_sole = query.ankle_world.y - config.foot_height_modify;
-    let start_bottom = raw_sole + vth;
-    trace.sweep = Some(sweep);
-    let hit = terrain.sweep_box(&sweep).map_err(|_| Rejection::Query)?;
-    trace.hit = hit;
-    let (sole, normal) = match hit {
-        None => return Err(Rejection::NoLandingHit),
-        Some(h) if h.status == HitStatus::Clear => (start_bottom - h.time_of_impact, h.normal),
-        Some(_) => {
-            // Started inside: the real top surface is hidden. Look again from high above.
-            let lift = config.enable_trace_height;
-            let retry = BoxSweep {
-                center: sweep.center + lift,
-                max_distance: lift.y.max(0.0) + 2.0 * vth,
-                ..sweep
-            };
-            trace.retry = Some(retry);
-            let h = terrain.sweep_box(&retry).map_err(|_| Rejection::Query)?;
-            trace.retry_hit = h;
-            match h {
-                Some(h) if h.status == HitStatus::Clear => {
-                    (retry.center.y - half.y - h.time_of_impact, h.normal)
-                }
-                _ => return Err(Rejection::NoLandingHit),
-            }
-        }
-    };
-    let contact = trace.retry_hit.or(trace.hit).map_or(
-        Vec3::new(query.ankle_world.x, sole, query.ankle_world.z),
-        |h| h.point,
-    );
-    let (ground, normal) = rest_foot(terrain, query, sole, contact, normal, half, config);
-    if ground - raw_sole > vth {
-        return Err(Rejection::LandingTooHigh {
-            height: ground - raw_sole,
-        });
-    }
-    if raw_sole - ground > vth {
-        return Err(Rejection::NoLandingHit);
-    }
-    // The ankle sits `foot_height_modify` above the sole along the ground normal (as ALS does).
-    let a = query.ankle_world;
-    let ankle_target = Vec3::new(a.x, ground, a.z) + normal * config.foot_height_modify;
-    Ok(Landing {
-        sole_height: ground,
-        ankle_target,
-        normal,
-    })
 }
