@@ -97,6 +97,35 @@ fn general_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
     })
 }
 
+/// Flat boxes (no height: a tilted sole) moving straight down, tilted up to about 40°.
+fn flat_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
+    prop::collection::vec(
+        (
+            prop::array::uniform3(-0.5f32..2.5),
+            (0.01f32..0.2, 0.01f32..0.2),
+            (
+                prop::array::uniform3(-1.0f32..1.0),
+                -0.7f32..0.7,
+                -3.2f32..3.2,
+            ),
+            0.0f32..2.0,
+        ),
+        1..16,
+    )
+    .prop_map(|qs| {
+        qs.into_iter()
+            .map(|(c, (hx, hz), (axis, tilt, yaw), max_distance)| BoxSweep {
+                center: Vec3::from_array(c),
+                half_extents: Vec3::new(hx, 0.0, hz),
+                rotation: Quat::from_axis_angle(Vec3::from_array(axis).normalize_or(Vec3::X), tilt)
+                    * Quat::from_rotation_y(yaw),
+                direction: Vec3::NEG_Y,
+                max_distance,
+            })
+            .collect()
+    })
+}
+
 proptest! {
     #![proptest_config(config())]
 
@@ -111,9 +140,9 @@ proptest! {
     }
 
     #[test]
-    fn bvh_matches_brute_force_general(mesh in prop_oneof![rough_heightfield(), triangle_soup()], sweeps in general_sweeps()) {
+    fn bvh_matches_brute_force_general(mesh in prop_oneof![rough_heightfield(), triangle_soup()], sweeps in general_sweeps(), flat in flat_sweeps()) {
         let (bvh, brute) = terrains(&mesh);
-        for s in &sweeps {
+        for s in sweeps.iter().chain(&flat) {
             prop_assert_eq!(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap(), "{:?}", s);
         }
     }
@@ -209,6 +238,15 @@ proptest! {
             prop_assert_eq!(hit.unwrap().unwrap(), bvh.sweep_box(&upright).unwrap(), "{:?}", upright);
             if let Some(hit) = patch.sweep_box(s) {
                 prop_assert_eq!(hit.unwrap(), bvh.sweep_box(s).unwrap(), "{:?}", s);
+            }
+            // The sole the landing drops (a flat box tilted a little), answered where covered.
+            let sole = BoxSweep {
+                half_extents: Vec3::new(half.x, 0.0, half.z),
+                rotation: Quat::from_axis_angle(s.direction, 0.3) * Quat::from_rotation_y(yaw),
+                ..upright
+            };
+            if let Some(hit) = patch.sweep_box(&sole) {
+                prop_assert_eq!(hit.unwrap(), bvh.sweep_box(&sole).unwrap(), "{:?}", sole);
             }
         }
         let reach = reach.min(span.y * 0.9);

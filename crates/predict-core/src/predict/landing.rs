@@ -107,17 +107,17 @@ fn rest_foot<T: Terrain + ?Sized>(
     };
     let normal = (Vec3::Y - (fwd * pitch + side * roll) * planar).normalize_or(Vec3::Y);
     // The tilted sole must stay on or above everything under the footprint, off the centre line
-    // too: sweep the tilted foot box down onto the ground (exact, separating axes).
+    // too: drop the tilted sole (the foot box's bottom face, a flat box) onto the ground, exact.
     let _ = contact;
     let tilt = glam::Quat::from_rotation_arc(Vec3::Y, normal);
     let rotation = tilt * glam::Quat::from_rotation_y(query.yaw);
     let sole_point = Vec3::new(a.x, ground, a.z);
-    // Box centre relative to the sole point under the ankle, in the tilted foot frame.
-    let offset = rotation * Vec3::new(0.0, half.y, reach);
+    // The sole's centre relative to the sole point under the ankle, in the tilted foot frame.
+    let offset = rotation * Vec3::new(0.0, 0.0, reach);
     let lift = (sole - ground).max(0.0) + 0.02;
     let sweep = BoxSweep {
         center: sole_point + offset + Vec3::Y * lift,
-        half_extents: half,
+        half_extents: Vec3::new(half.x, 0.0, half.z),
         rotation,
         direction: Vec3::NEG_Y,
         max_distance: lift + config.vertical_trace_height,

@@ -98,6 +98,9 @@ pub(crate) struct PreparedSweep {
     vertical: bool,
     /// Moving straight down (upright or tilted): node tests need no slabs.
     down: bool,
+    /// A flat box (no height) tilted, moving straight down: the footprint narrow phase in its
+    /// level frame.
+    flat: Option<narrow::FlatFrame>,
 }
 
 impl PreparedSweep {
@@ -106,6 +109,12 @@ impl PreparedSweep {
         let basis = sweep.basis();
         let abs = Mat3::from_cols(basis.x_axis.abs(), basis.y_axis.abs(), basis.z_axis.abs());
         let aabb_half = abs * sweep.half_extents;
+        let vertical = is_vertical(&basis, dir);
+        let flat = if !vertical && dir == Vec3::NEG_Y && sweep.half_extents.y == 0.0 {
+            narrow::FlatFrame::new(basis.x_axis, basis.z_axis)
+        } else {
+            None
+        };
         Ok(Self {
             origin: sweep.center,
             dir,
@@ -114,8 +123,9 @@ impl PreparedSweep {
             basis,
             half: sweep.half_extents,
             aabb_half,
-            vertical: is_vertical(&basis, dir),
+            vertical,
             down: dir == Vec3::NEG_Y,
+            flat,
         })
     }
 
@@ -195,6 +205,25 @@ impl PreparedSweep {
             }
             return;
         }
+        if let Some(f) = &self.flat {
+            // As the upright case, in the flat box's level frame.
+            for tri in triangles {
+                let t = f.tri(&narrow::offset(&mesh.corners(tri), self.origin));
+                let soonest = -self.half.y - t[0].y.max(t[1].y).max(t[2].y);
+                if soonest > *limit
+                    || (soonest == *limit && best.is_some_and(|(_, b)| tri as u32 > b))
+                {
+                    continue;
+                }
+                if let Some((toi, inside)) = narrow::sweep_down_toi(&t, self.half, *limit)
+                    && best.is_none_or(|(b, bt)| first((toi, tri as u32), (b.toi, bt)))
+                {
+                    *limit = toi;
+                    *best = Some((LocalHit::pending(toi, inside, self.half.y), tri as u32));
+                }
+            }
+            return;
+        }
         // Times of impact and normals; `complete` finds the contact point of the one kept.
         for tri in triangles {
             if let Some(h) = self.test_time(&mesh.corners(tri), *limit)
@@ -214,7 +243,7 @@ impl PreparedSweep {
         best: Option<(LocalHit, u32)>,
     ) -> Option<(LocalHit, u32)> {
         let (h, tri) = best?;
-        if !self.vertical {
+        if !self.vertical && self.flat.is_none() {
             let t = narrow::offset(&mesh.corners(tri as usize), self.origin);
             let point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
             return Some((LocalHit { point, ..h }, tri));
@@ -234,7 +263,7 @@ impl PreparedSweep {
     #[inline]
     pub(crate) fn test(&self, corners: &[Vec3; 3], limit: f32) -> Option<LocalHit> {
         let mut h = self.test_time(corners, limit)?;
-        if !self.vertical {
+        if !self.vertical && self.flat.is_none() {
             let t = narrow::offset(corners, self.origin);
             h.point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
         }
@@ -287,6 +316,18 @@ impl PreparedSweep {
             let mut h =
                 narrow::sweep_down_local(&narrow::to_box_frame(&t, ax, az), self.half, limit)?;
             h.point = narrow::from_box_frame(h.point, ax, az);
+            Some(h)
+        } else if let Some(f) = &self.flat {
+            let local = f.tri(&t);
+            if local[0].y.max(local[1].y).max(local[2].y) < -self.half.y - limit {
+                return None;
+            }
+            let mut h = narrow::sweep_down_local(&local, self.half, limit)?;
+            h.point = f.world(h.point);
+            // The face's own normal (the frame's shear does not keep normals), on the side the
+            // box comes from; the frame keeps which side that is.
+            let n = narrow::face_normal(&t).normalize_or(Vec3::Y);
+            h.normal = if h.back_face { -n } else { n };
             Some(h)
         } else {
             // The swept box's world bounds against the triangle's, before the 13 axes.
@@ -473,6 +514,93 @@ mod tests {
         assert!(
             rejected > 5_000 && at_limit > 2_000,
             "{rejected} rejected, {at_limit} hits"
+        );
+    }
+
+    /// A flat box tilted and moving straight down, tested in its level frame, finds what the
+    /// 13 separating axes find: the same time of impact (to rounding), whether it starts
+    /// touching, the same side of the face, and a contact on the triangle and under the
+    /// rectangle at that time.
+    #[test]
+    fn a_flat_box_in_its_level_frame_meets_what_the_separating_axes_meet() {
+        let mut r = uniform(0x9e37_79b9);
+        let (mut hits, mut inside, mut tried) = (0, 0, 0);
+        for k in 0..30_000 {
+            let axis = Vec3::new(r(), r() * 0.2, r()).normalize_or(Vec3::X);
+            let half = Vec3::new(0.03 + r().abs() * 0.1, 0.0, 0.05 + r().abs() * 0.2);
+            let sweep = BoxSweep {
+                center: Vec3::new(r() * 50.0, r() * 5.0, r() * 50.0),
+                half_extents: half,
+                // Up to about 46°, and a few upright (the footprint phase as it is).
+                rotation: if k % 50 == 0 {
+                    Quat::from_rotation_y(r() * 3.0)
+                } else {
+                    Quat::from_axis_angle(axis, r() * 0.8) * Quat::from_rotation_y(r() * 3.0)
+                },
+                direction: Vec3::NEG_Y,
+                max_distance: 0.05 + r().abs() * 1.5,
+            };
+            let q = PreparedSweep::new(&sweep).unwrap();
+            assert!(q.vertical || q.flat.is_some(), "{sweep:?}");
+            let general = PreparedSweep {
+                vertical: false,
+                flat: None,
+                ..q
+            };
+            let below = sweep.center - Vec3::Y * (r().abs() * 1.6);
+            let size = if k % 8 == 0 { 2.0 } else { 0.2 };
+            let corners = [0, 1, 2].map(|_| below + Vec3::new(r(), r() * 0.5, r()) * size);
+            tried += 1;
+            let (a, b) = (
+                q.test(&corners, q.max_distance),
+                general.test(&corners, q.max_distance),
+            );
+            let scale = 1e-4 * (1.0 + size);
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    hits += 1;
+                    inside += usize::from(a.start_inside);
+                    assert!(
+                        (a.toi - b.toi).abs() < scale,
+                        "{} vs {}: {sweep:?} {corners:?}",
+                        a.toi,
+                        b.toi
+                    );
+                    if a.toi > scale {
+                        assert_eq!(a.start_inside, b.start_inside, "{sweep:?} {corners:?}");
+                        assert_eq!(a.back_face, b.back_face, "{sweep:?} {corners:?}");
+                    }
+                    // The contact lies on the triangle's plane and over the rectangle moved down
+                    // by its time (on it, unless the box started inside).
+                    let p = q.origin + a.point;
+                    let n = narrow::face_normal(&corners).normalize();
+                    assert!(
+                        (p - corners[0]).dot(n).abs() < scale,
+                        "{sweep:?} {corners:?}"
+                    );
+                    let frame = narrow::FlatFrame::new(q.basis.x_axis, q.basis.z_axis).unwrap();
+                    let at = frame.level(p - (q.origin - Vec3::Y * a.toi));
+                    assert!(
+                        at.y.abs() < scale || (a.start_inside && at.y > 0.0),
+                        "{sweep:?} {corners:?}"
+                    );
+                    assert!(at.x.abs() < half.x + scale && at.z.abs() < half.z + scale);
+                }
+                (None, None) => {}
+                // Only a graze at the reach or a touch of an edge can fall either way.
+                (Some(h), None) | (None, Some(h)) => {
+                    let again = |q: &PreparedSweep| q.test(&corners, q.max_distance + scale);
+                    assert!(
+                        (q.max_distance - h.toi).abs() < scale
+                            || (again(&q).is_some() && again(&general).is_some()),
+                        "one found {h:?}, the other nothing: {sweep:?} {corners:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            hits > 3_000 && inside > 300,
+            "{hits} hits, {inside} inside of {tried}"
         );
     }
 }

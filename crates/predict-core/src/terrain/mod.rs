@@ -5,8 +5,9 @@
 //! interval. [`BruteForceTerrain`] answers the same queries by testing every triangle: the oracle.
 //!
 //! Narrow phases are exact: a vertical sweep of a yaw-rotated box takes the highest point of each
-//! triangle over the box's footprint; any other sweep runs a separating-axis continuous test (13
-//! axes). The batched queries ([`Terrain::profile`], [`Terrain::profile_times`],
+//! triangle over the box's footprint; a flat box (no height: a tilted sole) moving straight down
+//! does the same in a frame where it is level; any other sweep runs a separating-axis continuous
+//! test (13 axes). The batched queries ([`Terrain::profile`], [`Terrain::profile_times`],
 //! [`Terrain::cast_rays_down`]) answer several sweeps or rays in one traversal, each exactly as
 //! its one-at-a-time form would. Where several triangles are met at exactly the same time (a
 //! box over level ground, a ray down a shared vertex), every query reports the one of the

@@ -385,6 +385,60 @@ pub(crate) fn from_box_frame(p: Vec3, axis_x: Vec3, axis_z: Vec3) -> Vec3 {
     axis_x * p.x + Vec3::Y * p.y + axis_z * p.z
 }
 
+/// The frame of a flat box (a rectangle with no height: a tilted sole) moving straight down, in
+/// which it is level: horizontal offsets are measured along the rectangle's own axes (`u` along
+/// its x, `v` along its z, projected onto the ground plane) and heights from the rectangle's
+/// plane. The map is affine and leaves vertical motion vertical, so the rectangle's first contact
+/// with a triangle is the footprint narrow phase's ([`sweep_down_toi`], [`sweep_down_local`] with
+/// no height) on the triangle in this frame: the highest point of the triangle over the
+/// rectangle, by its height above the rectangle's plane.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FlatFrame {
+    axis_x: Vec3,
+    axis_z: Vec3,
+    /// The inverse of `(u, v) → u·axis_x + v·axis_z` on the ground plane, row by row.
+    inv: [f32; 4],
+}
+
+impl FlatFrame {
+    /// The frame of a rectangle with unit axes `axis_x`, `axis_z`, or `None` when it is tilted
+    /// 60° or more (its footprint then too thin to divide by safely; the separating axes take
+    /// it).
+    #[inline]
+    pub(crate) fn new(axis_x: Vec3, axis_z: Vec3) -> Option<Self> {
+        // The footprint's area over the rectangle's: the y of its normal, `axis_z × axis_x`.
+        let det = axis_x.x * axis_z.z - axis_z.x * axis_x.z;
+        (det > 0.5).then(|| {
+            let r = 1.0 / det;
+            Self {
+                axis_x,
+                axis_z,
+                inv: [axis_z.z * r, -axis_z.x * r, -axis_x.z * r, axis_x.x * r],
+            }
+        })
+    }
+
+    /// A point relative to the rectangle's centre, as `(u, height above the plane, v)`.
+    #[inline]
+    pub(crate) fn level(&self, p: Vec3) -> Vec3 {
+        let u = self.inv[0] * p.x + self.inv[1] * p.z;
+        let v = self.inv[2] * p.x + self.inv[3] * p.z;
+        Vec3::new(u, p.y - (u * self.axis_x.y + v * self.axis_z.y), v)
+    }
+
+    /// Every corner of `t` (relative to the centre) in the frame.
+    #[inline]
+    pub(crate) fn tri(&self, t: &Tri) -> Tri {
+        [self.level(t[0]), self.level(t[1]), self.level(t[2])]
+    }
+
+    /// Back to world axes, relative to the centre (the inverse of [`level`](Self::level)).
+    #[inline]
+    pub(crate) fn world(&self, q: Vec3) -> Vec3 {
+        self.axis_x * q.x + self.axis_z * q.z + Vec3::Y * q.y
+    }
+}
+
 /// General continuous box–triangle test by separating axes: box with rotation `rot` (columns are
 /// its unit axes) and half extents `half`, centred at the origin, moving along unit `dir` for up to
 /// `max_distance`. (The terrain queries use its two halves: [`sweep_box_tri_time`] in the search

@@ -36,7 +36,8 @@ pub(crate) fn validate_ray_batch(
 pub struct BoxSweep {
     /// Box centre at the start, world space.
     pub center: Vec3,
-    /// Half extents along the box's own x, y, z axes, metres.
+    /// Half extents along the box's own x, y, z axes, metres. Zero is allowed: with no height
+    /// (`y`) the box is a flat rectangle, such as a foot's sole.
     pub half_extents: Vec3,
     /// Box orientation, world space.
     pub rotation: Quat,
