@@ -97,7 +97,8 @@ fn general_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
     })
 }
 
-/// Flat boxes (no height: a tilted sole) moving straight down, tilted up to about 40°.
+/// Flat boxes (no height: a tilted sole) moving straight down, tilted up to 80° (past 60° they
+/// take the separating axes).
 fn flat_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
     prop::collection::vec(
         (
@@ -105,7 +106,7 @@ fn flat_sweeps() -> impl Strategy<Value = Vec<BoxSweep>> {
             (0.01f32..0.2, 0.01f32..0.2),
             (
                 prop::array::uniform3(-1.0f32..1.0),
-                -0.7f32..0.7,
+                -1.4f32..1.4,
                 -3.2f32..3.2,
             ),
             0.0f32..2.0,
