@@ -270,9 +270,32 @@ fn benches(c: &mut Criterion) {
     };
     // Every walker's `FootIk::update` for one frame, as the `predict/*` rows time it: the
     // frame's inputs (each walker's pose sampled from the clip, its root on the ground) are made
-    // before the timed loop, as an engine's animation makes them.
+    // before the timed loop, as an engine's animation makes them. The loop hints the solver
+    // `AHEAD` walkers on into the cache (`FootIk::prefetch`), as its docs advise for a crowd.
+    const AHEAD: usize = 3;
     let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(crowd.len());
     g.bench_function("10k_60hz", |b| {
+        b.iter_custom(|iters| {
+            let mut took = core::time::Duration::ZERO;
+            for _ in 0..iters {
+                next(&mut t);
+                inputs.clear();
+                inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
+                let start = std::time::Instant::now();
+                for i in 0..crowd.len() {
+                    if let Some(ahead) = crowd.get(i + AHEAD) {
+                        ahead.ik.prefetch();
+                    }
+                    let w = &mut crowd[i];
+                    black_box(w.ik.update(&inputs[i].input(), &big, &config).unwrap());
+                }
+                took += start.elapsed();
+            }
+            took
+        })
+    });
+    // The same without the hint: each update waits on its solver's lines.
+    g.bench_function("10k_60hz_no_prefetch", |b| {
         b.iter_custom(|iters| {
             let mut took = core::time::Duration::ZERO;
             for _ in 0..iters {
@@ -302,11 +325,60 @@ fn benches(c: &mut Criterion) {
     let queries: u64 = crowd.iter().map(|w| w.ik.prediction_queries()).sum();
     let traces: u64 = crowd.iter().map(|w| w.ik.reactive_traces()).sum();
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
-    crowd_split(&mut crowd, &clip, &big, &config, t, dt);
+    crowd_prefetch(&mut crowd, &clip, &big, &config, t, dt);
+    crowd_split(&mut crowd, &clip, &big, &config, t + 100.0 * dt, dt);
+}
+
+/// What `FootIk::prefetch` gives a crowd (printed, not a criterion figure): 100 more frames, the
+/// solvers hinted three ahead in every other frame, so that the host's drift touches both kinds
+/// alike (separate benchmark runs move by more than the difference); medians of each kind.
+fn crowd_prefetch(
+    crowd: &mut [Walker],
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    mut t: f32,
+    dt: f32,
+) {
+    use std::time::Instant;
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for frame in 0..100 {
+        t += dt;
+        let inputs: Vec<Sampled<'_>> = crowd.iter().map(|w| Sampled::new(w, clip, t, dt)).collect();
+        let hint = frame % 2 == 0;
+        let start = Instant::now();
+        for i in 0..crowd.len() {
+            if hint && let Some(ahead) = crowd.get(i + 3) {
+                ahead.ik.prefetch();
+            }
+            black_box(
+                crowd[i]
+                    .ik
+                    .update(&inputs[i].input(), terrain, config)
+                    .unwrap(),
+            );
+        }
+        let took = start.elapsed().as_secs_f64() * 1e3;
+        if hint {
+            with.push(took)
+        } else {
+            without.push(took)
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (a, b) = (median(&mut with), median(&mut without));
+    eprintln!(
+        "crowd: frames with the solvers hinted three ahead {a:.2} ms, without {b:.2} ms (medians of 50 alternating frames each, the updates alone): {:.3}",
+        a / b
+    );
 }
 
 /// Where a crowd frame's time goes (printed, not a criterion figure): 60 more frames with each
-/// walker's update timed on its own (its input sampled before the timer starts), split into
+/// walker's update timed on its own (its input sampled before the timer starts, and the solver
+/// three on hinted into the cache, as in `crowd/10k_60hz`), split into
 /// walkers with a lift-off that frame and the rest; then the next frame's lift-offs replayed one
 /// walker at a time with everything in cache.
 fn crowd_split(
@@ -322,9 +394,14 @@ fn crowd_split(
     let (mut lift, mut rest) = (Vec::new(), Vec::new());
     for _ in 0..FRAMES {
         t += dt;
-        for w in crowd.iter_mut() {
+        for i in 0..crowd.len() {
+            // The update alone, as `crowd/10k_60hz` times it (its solver hinted into the cache
+            // three walkers before).
+            if let Some(ahead) = crowd.get(i + 3) {
+                ahead.ik.prefetch();
+            }
+            let w = &mut crowd[i];
             let before = w.ik.prediction_queries();
-            // The update alone, as `crowd/10k_60hz` times it.
             let input = Sampled::new(w, clip, t, dt);
             let start = Instant::now();
             black_box(w.ik.update(&input.input(), terrain, config).unwrap());

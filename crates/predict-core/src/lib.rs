@@ -44,6 +44,7 @@ compile_error!("predict-core needs the `std` or the `libm` feature for its float
 
 extern crate alloc;
 
+mod cache;
 mod math;
 
 pub mod blend;

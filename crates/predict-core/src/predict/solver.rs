@@ -397,6 +397,30 @@ impl FootIk {
         self
     }
 
+    /// Hints the processor to start loading this solver's state (not its debug record) into its
+    /// caches, and returns at once: nothing changes.
+    ///
+    /// A crowd's solvers are seldom in cache when their frame comes, and each
+    /// [`update`](Self::update) would wait on their state's lines. Updating them in turn, call
+    /// this a few solvers ahead (two to four: far enough for the loads to arrive, near enough for
+    /// them to stay) so that each update finds its state loaded. For one character it is of no
+    /// use. On targets without a prefetch instruction (other than x86 with SSE) it does nothing.
+    ///
+    /// ```
+    /// # use predict_core::predict::FootIk;
+    /// let mut crowd: Vec<FootIk> = (0..100).map(|_| FootIk::new(2)).collect();
+    /// for i in 0..crowd.len() {
+    ///     if let Some(ahead) = crowd.get(i + 3) {
+    ///         ahead.prefetch();
+    ///     }
+    ///     // crowd[i].update(&input, &terrain, &config)?;
+    /// }
+    /// ```
+    #[inline]
+    pub fn prefetch(&self) {
+        crate::cache::prefetch(self);
+    }
+
     /// Terrain queries made by the predictor so far (sweeps and profiles; reactive traces are
     /// counted by [`reactive_traces`](Self::reactive_traces)).
     #[must_use]
