@@ -271,46 +271,26 @@ fn benches(c: &mut Criterion) {
     // Every walker's `FootIk::update` for one frame, as the `predict/*` rows time it: the
     // frame's inputs (each walker's pose sampled from the clip, its root on the ground) are made
     // before the timed loop, as an engine's animation makes them. The loop hints the solver
-    // `AHEAD` walkers on into the cache (`FootIk::prefetch`), as its docs advise for a crowd.
-    const AHEAD: usize = 3;
+    // three walkers on into the cache (`FootIk::prefetch`), as its docs advise for a crowd;
+    // `10k_60hz_no_prefetch` is the same without the hint, each update waiting on its solver's
+    // lines.
     let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(crowd.len());
-    g.bench_function("10k_60hz", |b| {
-        b.iter_custom(|iters| {
-            let mut took = core::time::Duration::ZERO;
-            for _ in 0..iters {
-                next(&mut t);
-                inputs.clear();
-                inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
-                let start = std::time::Instant::now();
-                for i in 0..crowd.len() {
-                    if let Some(ahead) = crowd.get(i + AHEAD) {
-                        ahead.ik.prefetch();
-                    }
-                    let w = &mut crowd[i];
-                    black_box(w.ik.update(&inputs[i].input(), &big, &config).unwrap());
+    for (name, ahead) in [("10k_60hz", Some(3)), ("10k_60hz_no_prefetch", None)] {
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut took = core::time::Duration::ZERO;
+                for _ in 0..iters {
+                    next(&mut t);
+                    inputs.clear();
+                    inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
+                    let start = std::time::Instant::now();
+                    update_crowd(&mut crowd, &inputs, &big, &config, ahead);
+                    took += start.elapsed();
                 }
-                took += start.elapsed();
-            }
-            took
-        })
-    });
-    // The same without the hint: each update waits on its solver's lines.
-    g.bench_function("10k_60hz_no_prefetch", |b| {
-        b.iter_custom(|iters| {
-            let mut took = core::time::Duration::ZERO;
-            for _ in 0..iters {
-                next(&mut t);
-                inputs.clear();
-                inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
-                let start = std::time::Instant::now();
-                for (w, input) in crowd.iter_mut().zip(&inputs) {
-                    black_box(w.ik.update(&input.input(), &big, &config).unwrap());
-                }
-                took += start.elapsed();
-            }
-            took
-        })
-    });
+                took
+            })
+        });
+    }
     // The same frame with each walker's input sampled just before its update, in the timed
     // loop (what `crowd/10k_60hz` timed until the ninth session).
     g.bench_function("10k_60hz_sampling_too", |b| {
@@ -327,6 +307,28 @@ fn benches(c: &mut Criterion) {
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
     crowd_prefetch(&mut crowd, &clip, &big, &config, t, dt);
     crowd_split(&mut crowd, &clip, &big, &config, t + 100.0 * dt, dt);
+}
+
+/// Every walker's update for one frame, in turn, from its sampled input; with `ahead`, the solver
+/// that many walkers on is first hinted into the cache.
+fn update_crowd(
+    crowd: &mut [Walker],
+    inputs: &[Sampled<'_>],
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    ahead: Option<usize>,
+) {
+    for i in 0..crowd.len() {
+        if let Some(next) = ahead.and_then(|a| crowd.get(i + a)) {
+            next.ik.prefetch();
+        }
+        black_box(
+            crowd[i]
+                .ik
+                .update(&inputs[i].input(), terrain, config)
+                .unwrap(),
+        );
+    }
 }
 
 /// What `FootIk::prefetch` gives a crowd (printed, not a criterion figure): 100 more frames, the
@@ -347,17 +349,7 @@ fn crowd_prefetch(
         let inputs: Vec<Sampled<'_>> = crowd.iter().map(|w| Sampled::new(w, clip, t, dt)).collect();
         let hint = frame % 2 == 0;
         let start = Instant::now();
-        for i in 0..crowd.len() {
-            if hint && let Some(ahead) = crowd.get(i + 3) {
-                ahead.ik.prefetch();
-            }
-            black_box(
-                crowd[i]
-                    .ik
-                    .update(&inputs[i].input(), terrain, config)
-                    .unwrap(),
-            );
-        }
+        update_crowd(crowd, &inputs, terrain, config, hint.then_some(3));
         let took = start.elapsed().as_secs_f64() * 1e3;
         if hint {
             with.push(took)
