@@ -941,12 +941,14 @@ impl TriangleTerrain {
                         .then(|| (-nrm.x / nrm.y, -nrm.z / nrm.y));
                     // The boxes from ceil(i0) to floor(i1), both non-negative here (no libm
                     // call for either).
-                    let first = i0 as usize;
-                    let first = first + usize::from((first as f32) < i0);
-                    let last = i1.min((n - 1) as f32) as usize;
+                    let first = i0 as i32;
+                    let first = (first + i32::from((first as f32) < i0)) as usize;
+                    // At most the last box, and within the arrays (`n` ≤ their length).
+                    let end = (i1.min((n - 1) as f32) as i32 + 1) as usize;
+                    let end = end.min(MAX_PROFILE_SAMPLES);
                     // Whether a box that held the floor rose above it.
                     let mut refloor = false;
-                    for b in first..=last {
+                    for b in first..end {
                         // The narrow phase's own first rejects, on this box's footprint and
                         // reach, before moving the triangle into its frame (conservative: the
                         // narrow phase tests the same bounds exactly).
