@@ -82,3 +82,17 @@ pub(crate) fn wrap(x: f32, period: f32) -> f32 {
     // Rounding can give exactly `period` for tiny negative `x`.
     if r >= period || r < 0.0 { 0.0 } else { r }
 }
+
+/// The smaller of `a` and `b`, for numbers known not to be NaN (a terrain's validated
+/// corners, a query's own arithmetic): one instruction where `f32::min`, which must pass over a
+/// NaN, takes five. Of equal values (`-0.0` and `0.0`) it returns `b`.
+#[inline(always)]
+pub(crate) fn min(a: f32, b: f32) -> f32 {
+    if a < b { a } else { b }
+}
+
+/// The larger of `a` and `b`, for numbers known not to be NaN (as [`min`]).
+#[inline(always)]
+pub(crate) fn max(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}

@@ -7,6 +7,7 @@ use glam::{Vec3, Vec4};
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
 use super::{MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, Terrain, TerrainError};
+use crate::math::{max, min};
 
 /// One BVH node: 32 bytes. `count == 0`: inner node whose children (two to four) fill quad
 /// `first` from its first slot; [`EMPTY`]: an unused slot; otherwise a leaf holding triangles
@@ -821,7 +822,9 @@ impl TriangleTerrain {
         let origin = query.start;
         // Every box shares the yaw and size: one frame for all, boxes differ by an offset in it.
         let mut offsets = [Vec3::ZERO; MAX_PROFILE_SAMPLES];
-        let mut bottoms = [0.0f32; MAX_PROFILE_SAMPLES]; // world height of each box's bottom
+        // World height of each box's bottom; +∞ past the last box, which then never holds the
+        // floor below.
+        let mut bottoms = [f32::INFINITY; MAX_PROFILE_SAMPLES];
         let (mut lmin, mut lmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union in the box frame
         let (mut wmin, mut wmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union centres, world
         for i in 0..n {
@@ -864,10 +867,14 @@ impl TriangleTerrain {
         let mut limits = [query.max_distance; MAX_PROFILE_SAMPLES];
         let mut best: [Option<Pending>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
         // Lowest height any box can still improve on; nodes wholly below it are skipped.
+        // (All the slots four at a time: cheaper than a loop over the boxes, and it runs
+        // whenever a box that held the floor rises.)
         let floor_of = |limits: &[f32; MAX_PROFILE_SAMPLES]| {
-            (0..n)
-                .map(|i| bottoms[i] - limits[i])
-                .fold(f32::INFINITY, f32::min)
+            let mut m = Vec4::INFINITY;
+            for k in (0..MAX_PROFILE_SAMPLES).step_by(4) {
+                m = m.min(Vec4::from_slice(&bottoms[k..]) - Vec4::from_slice(&limits[k..]));
+            }
+            m.min_element()
         };
         let mut floor = floor_of(&limits);
         let visit = |node: &Node, floor: f32| -> bool {
@@ -900,7 +907,7 @@ impl TriangleTerrain {
             if node.count > 0 {
                 for tri in self.leaf(node) {
                     let corners = self.mesh.triangle(tri);
-                    if corners[0].y.max(corners[1].y).max(corners[2].y) < floor {
+                    if max(max(corners[0].y, corners[1].y), corners[2].y) < floor {
                         continue;
                     }
                     let local = super::narrow::to_box_frame(
@@ -925,8 +932,8 @@ impl TriangleTerrain {
                     }
                     if st.abs() > 1e-6 {
                         let (a, b) = ((l - e - o) * inv, (h + e - o) * inv);
-                        i0 = i0.max(a.min(b) - 1e-3);
-                        i1 = i1.min(a.max(b) + 1e-3);
+                        i0 = max(i0, min(a, b) - 1e-3);
+                        i1 = min(i1, max(a, b) + 1e-3);
                     } else if l - e > o + 1e-4 || h + e < o - 1e-4 {
                         continue;
                     }
@@ -944,7 +951,7 @@ impl TriangleTerrain {
                     let first = i0 as i32;
                     let first = (first + i32::from((first as f32) < i0)) as usize;
                     // At most the last box, and within the arrays (`n` ≤ their length).
-                    let end = (i1.min((n - 1) as f32) as i32 + 1) as usize;
+                    let end = (min(i1, (n - 1) as f32) as i32 + 1) as usize;
                     let end = end.min(MAX_PROFILE_SAMPLES);
                     // Whether a box that held the floor rose above it.
                     let mut refloor = false;
@@ -973,14 +980,14 @@ impl TriangleTerrain {
                             && let Some((gx, gz)) = slope
                         {
                             let x = if gx > 0.0 {
-                                bhi.x.min(half.x)
+                                min(bhi.x, half.x)
                             } else {
-                                blo.x.max(-half.x)
+                                max(blo.x, -half.x)
                             };
                             let z = if gz > 0.0 {
-                                bhi.z.min(half.z)
+                                min(bhi.z, half.z)
                             } else {
-                                blo.z.max(-half.z)
+                                max(blo.z, -half.z)
                             };
                             let cap = t[0].y + gx * (x - t[0].x) + gz * (z - t[0].z);
                             let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
