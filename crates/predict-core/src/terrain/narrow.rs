@@ -9,6 +9,8 @@
 
 use glam::{BVec4A, Mat3, Vec3, Vec4};
 
+use crate::math::{max, min};
+
 /// Triangle vertices relative to the query origin.
 pub(crate) type Tri = [Vec3; 3];
 
@@ -155,7 +157,8 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
         (hi.y, lo.y, t[k])
     } else {
         // The same heights as the search's test, so that both agree exactly.
-        let (h, l) = footprint_height_range(t, half.x, half.z)?;
+        let h = footprint_top(t, half.x, half.z)?;
+        let l = lowest_if_above(t, half, h);
         // Out of reach, or wholly above the box: no hit, and no contact to work out.
         if bottom - h > max_distance || l > top {
             return None;
@@ -232,11 +235,11 @@ pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(
         }
         (hi.y, lo.y)
     } else {
-        let (h, l) = footprint_height_range(t, half.x, half.z)?;
+        let h = footprint_top(t, half.x, half.z)?;
         if bottom - h > max_distance {
             return None;
         }
-        (h, l)
+        (h, lowest_if_above(t, half, h))
     };
     if low_y > top {
         return None;
@@ -278,8 +281,104 @@ fn footprint_overlaps(t: &Tri, hx: f32, hz: f32) -> bool {
 /// and the rectangle's corners inside the triangle.
 #[inline]
 fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
-    // Four lanes (SSE2 where there is one): the three edges a→b, then the footprint's four
-    // corners. Lane by lane the same arithmetic as one at a time.
+    let (mut h, mut l) = clipped_edge_heights(t, hx, hz);
+    // The rectangle's corners inside the triangle's footprint, at the triangle's plane (none
+    // for a vertical triangle, whose footprint is a segment its edges already cover).
+    let n = face_normal(t);
+    if n.y != 0.0 {
+        let cx = Vec4::new(-hx, hx, hx, -hx);
+        let cz = Vec4::new(-hz, -hz, hz, hz);
+        let s = Vec4::splat(n.y.signum());
+        let mut inside = BVec4A::splat(true);
+        for i in 0..3 {
+            let (a, b) = (t[i], t[if i == 2 { 0 } else { i + 1 }]);
+            // (b − a) × (c − a), its y: the side of edge a→b that c lies on.
+            let e = Vec4::splat(b.z - a.z) * (cx - Vec4::splat(a.x))
+                - Vec4::splat(b.x - a.x) * (cz - Vec4::splat(a.z));
+            inside &= (e * s).cmpge(Vec4::ZERO);
+        }
+        if inside.any() {
+            let (ymin, ymax) = (
+                min(min(t[0].y, t[1].y), t[2].y),
+                max(max(t[0].y, t[1].y), t[2].y),
+            );
+            let y = Vec4::splat(t[0].y)
+                - (Vec4::splat(n.x) * (cx - Vec4::splat(t[0].x))
+                    + Vec4::splat(n.z) * (cz - Vec4::splat(t[0].z)))
+                    / Vec4::splat(n.y);
+            let y = y.max(Vec4::splat(ymin)).min(Vec4::splat(ymax));
+            h = h.max(Vec4::select(inside, y, Vec4::NEG_INFINITY));
+            l = l.min(Vec4::select(inside, y, Vec4::INFINITY));
+        }
+    }
+    let (h, l) = (h.max_element(), l.min_element());
+    (h >= l).then_some((h, l))
+}
+
+/// The lowest height of the part of the triangle over the footprint when its highest, `h`,
+/// lies above the box (`half.y`): only then can the whole part lie above it, which a downward
+/// sweep moves away from. Otherwise `h` stands in: no lower height changes that answer.
+#[inline]
+fn lowest_if_above(t: &Tri, half: Vec3, h: f32) -> f32 {
+    if h > half.y {
+        footprint_height_range(t, half.x, half.z).map_or(h, |(_, l)| l)
+    } else {
+        h
+    }
+}
+
+/// The highest height of the part of the triangle over the rectangle `|x| <= hx`,
+/// `|z| <= hz`, or `None` when no part is: [`footprint_height_range`]'s first half, with less
+/// work. A plane rises fastest toward one corner of the rectangle (the uphill one), and only
+/// that corner can be the highest point of the overlap: at any other corner inside the
+/// triangle the plane still rises along a side of the rectangle. So when the uphill corner lies
+/// in the triangle it is the answer, and otherwise the clipped edges' ends are. Ground too steep
+/// to divide by, and the rare overlap that neither test sees, take the whole test.
+#[inline]
+fn footprint_top(t: &Tri, hx: f32, hz: f32) -> Option<f32> {
+    let n = face_normal(t);
+    if n.y.abs() <= 1e-3 * (n.x.abs() + n.z.abs()) {
+        return footprint_height_range(t, hx, hz).map(|(h, _)| h);
+    }
+    // Heights change by −n.x / n.y along x: uphill is +x when n.x and n.y differ in sign.
+    let cx = if n.x * n.y < 0.0 { hx } else { -hx };
+    let cz = if n.z * n.y < 0.0 { hz } else { -hz };
+    // The corner test of `footprint_height_range`, for one corner.
+    let side = |cx: f32, cz: f32| {
+        let mut inside = true;
+        for i in 0..3 {
+            let (a, b) = (t[i], t[if i == 2 { 0 } else { i + 1 }]);
+            let e = (b.z - a.z) * (cx - a.x) - (b.x - a.x) * (cz - a.z);
+            inside &= e * n.y.signum() >= 0.0;
+        }
+        inside
+    };
+    if side(cx, cz) {
+        let (ymin, ymax) = (
+            min(min(t[0].y, t[1].y), t[2].y),
+            max(max(t[0].y, t[1].y), t[2].y),
+        );
+        let y = t[0].y - (n.x * (cx - t[0].x) + n.z * (cz - t[0].z)) / n.y;
+        return Some(min(max(y, ymin), ymax));
+    }
+    let (h, _) = clipped_edge_heights(t, hx, hz);
+    let h = h.max_element();
+    if h > f32::NEG_INFINITY {
+        Some(h)
+    } else if side(0.0, 0.0) {
+        // No edge meets the rectangle, yet its centre lies in the triangle: the whole
+        // rectangle does, and rounding put the uphill corner outside. The whole test decides.
+        footprint_height_range(t, hx, hz).map(|(h, _)| h)
+    } else {
+        None
+    }
+}
+
+/// The triangle's three edges clipped to the rectangle `|x| <= hx`, `|z| <= hz` (Liang–Barsky,
+/// one edge a lane, SSE2 where there is one): the highest and lowest heights of each clipped
+/// edge's ends, −∞ and +∞ where an edge misses the rectangle (and in the fourth lane).
+#[inline(always)]
+fn clipped_edge_heights(t: &Tri, hx: f32, hz: f32) -> (Vec4, Vec4) {
     // Coordinate `c` of each edge's start (`next == false`) or end.
     let lanes = |c: usize, next: bool| {
         let k = if next { [1, 2, 0] } else { [0, 1, 2] };
@@ -288,8 +387,8 @@ fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
     let (ax, ay, az) = (lanes(0, false), lanes(1, false), lanes(2, false));
     let (bx, by, bz) = (lanes(0, true), lanes(1, true), lanes(2, true));
     let (dx, dy, dz) = (bx - ax, by - ay, bz - az);
-    // Liang–Barsky per edge: the part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge
-    // parallel to a slab keeps all of itself or nothing.
+    // The part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge parallel to a slab
+    // keeps all of itself or nothing.
     let slab = |p: Vec4, d: Vec4, e: f32| {
         let parallel = d.cmpeq(Vec4::ZERO);
         let inv = Vec4::ONE / d;
@@ -311,39 +410,10 @@ fn footprint_height_range(t: &Tri, hx: f32, hz: f32) -> Option<(f32, f32)> {
     let edge = s0.cmple(s1) & BVec4A::new(true, true, true, false);
     let y0 = Vec4::select(s0.cmpeq(Vec4::ZERO), ay, ay + dy * s0);
     let y1 = Vec4::select(s1.cmpeq(Vec4::ONE), by, ay + dy * s1);
-    let mut h = Vec4::select(edge, y0.max(y1), Vec4::NEG_INFINITY);
-    let mut l = Vec4::select(edge, y0.min(y1), Vec4::INFINITY);
-    // The rectangle's corners inside the triangle's footprint, at the triangle's plane (none
-    // for a vertical triangle, whose footprint is a segment its edges already cover).
-    let n = face_normal(t);
-    if n.y != 0.0 {
-        let cx = Vec4::new(-hx, hx, hx, -hx);
-        let cz = Vec4::new(-hz, -hz, hz, hz);
-        let s = Vec4::splat(n.y.signum());
-        let mut inside = BVec4A::splat(true);
-        for i in 0..3 {
-            let (a, b) = (t[i], t[if i == 2 { 0 } else { i + 1 }]);
-            // (b − a) × (c − a), its y: the side of edge a→b that c lies on.
-            let e = Vec4::splat(b.z - a.z) * (cx - Vec4::splat(a.x))
-                - Vec4::splat(b.x - a.x) * (cz - Vec4::splat(a.z));
-            inside &= (e * s).cmpge(Vec4::ZERO);
-        }
-        if inside.any() {
-            let (ymin, ymax) = (
-                t[0].y.min(t[1].y).min(t[2].y),
-                t[0].y.max(t[1].y).max(t[2].y),
-            );
-            let y = Vec4::splat(t[0].y)
-                - (Vec4::splat(n.x) * (cx - Vec4::splat(t[0].x))
-                    + Vec4::splat(n.z) * (cz - Vec4::splat(t[0].z)))
-                    / Vec4::splat(n.y);
-            let y = y.max(Vec4::splat(ymin)).min(Vec4::splat(ymax));
-            h = h.max(Vec4::select(inside, y, Vec4::NEG_INFINITY));
-            l = l.min(Vec4::select(inside, y, Vec4::INFINITY));
-        }
-    }
-    let (h, l) = (h.max_element(), l.min_element());
-    (h >= l).then_some((h, l))
+    (
+        Vec4::select(edge, y0.max(y1), Vec4::NEG_INFINITY),
+        Vec4::select(edge, y0.min(y1), Vec4::INFINITY),
+    )
 }
 
 /// The triangle clipped to the footprint's four side planes (`lo`, `hi`: its bounds).
@@ -769,6 +839,46 @@ pub(crate) mod tests {
             both > 10_000 && covering > 50,
             "{both} overlapping, {covering} with a footprint corner inside"
         );
+    }
+
+    #[test]
+    fn the_top_alone_matches_the_whole_height_range() {
+        // The uphill-corner shortcut and the edges-only path against the whole test (edges and
+        // all four corners) on random triangles around the footprint: some covering it whole,
+        // some steep or vertical (the whole test's path), some reaching only a corner.
+        let mut next = uniform(0x6c07_8965);
+        let half = Vec3::new(0.06, 0.05, 0.13);
+        let (mut corner, mut edges, mut both) = (0, 0, 0);
+        for k in 0..60_000 {
+            let scale = if k % 8 == 0 { 2.0 } else { 0.3 };
+            let mut t: Tri =
+                [0; 3].map(|_| Vec3::new(next() * scale, next() * 0.3, next() * scale * 1.5));
+            if k % 11 == 0 {
+                let c = next() * 0.1;
+                t.iter_mut().for_each(|p| p.x = c);
+            }
+            let whole = footprint_height_range(&t, half.x, half.z);
+            let top = footprint_top(&t, half.x, half.z);
+            match (whole, top) {
+                (Some((h, _)), Some(top)) => {
+                    assert!((h - top).abs() <= 1e-6 * (1.0 + h.abs()), "{t:?}: {h} vs {top}");
+                    both += 1;
+                    let n = face_normal(&t);
+                    let cx = if n.x * n.y < 0.0 { half.x } else { -half.x };
+                    let cz = if n.z * n.y < 0.0 { half.z } else { -half.z };
+                    let inside = (0..3).all(|i| {
+                        let (a, b) = (t[i], t[(i + 1) % 3]);
+                        ((b.z - a.z) * (cx - a.x) - (b.x - a.x) * (cz - a.z)) * n.y.signum() >= 0.0
+                    });
+                    if inside { corner += 1 } else { edges += 1 }
+                }
+                (None, None) => {}
+                // Only a sliver of zero area may be seen by one and not the other.
+                (Some((h, l)), None) => assert!(h - l < 1e-4, "{t:?}: only the whole test"),
+                (None, Some(_)) => panic!("{t:?}: only the top"),
+            }
+        }
+        assert!(both > 10_000 && corner > 1_000 && edges > 1_000, "{both}: {corner} by the corner, {edges} by the edges");
     }
 
     fn sweep_down_tri(t: &Tri, ax: Vec3, az: Vec3, half: Vec3, d: f32) -> Option<LocalHit> {
