@@ -861,7 +861,10 @@ pub(crate) mod tests {
             let top = footprint_top(&t, half.x, half.z);
             match (whole, top) {
                 (Some((h, _)), Some(top)) => {
-                    assert!((h - top).abs() <= 1e-6 * (1.0 + h.abs()), "{t:?}: {h} vs {top}");
+                    assert!(
+                        (h - top).abs() <= 1e-6 * (1.0 + h.abs()),
+                        "{t:?}: {h} vs {top}"
+                    );
                     both += 1;
                     let n = face_normal(&t);
                     let cx = if n.x * n.y < 0.0 { half.x } else { -half.x };
@@ -878,7 +881,10 @@ pub(crate) mod tests {
                 (None, Some(_)) => panic!("{t:?}: only the top"),
             }
         }
-        assert!(both > 10_000 && corner > 1_000 && edges > 1_000, "{both}: {corner} by the corner, {edges} by the edges");
+        assert!(
+            both > 10_000 && corner > 1_000 && edges > 1_000,
+            "{both}: {corner} by the corner, {edges} by the edges"
+        );
     }
 
     fn sweep_down_tri(t: &Tri, ax: Vec3, az: Vec3, half: Vec3, d: f32) -> Option<LocalHit> {
