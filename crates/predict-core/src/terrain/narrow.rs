@@ -783,6 +783,20 @@ pub(crate) mod tests {
         );
     }
 
+    /// A random triangle around a foot's footprint: within a few decimetres of its centre, or
+    /// (`wide`) up to 2 m out, often covering it whole; `vertical` puts all three corners on one
+    /// plane `x = c`.
+    fn around_footprint(next: &mut impl FnMut() -> f32, wide: bool, vertical: bool) -> Tri {
+        let scale = if wide { 2.0 } else { 0.3 };
+        let mut t: Tri =
+            [0; 3].map(|_| Vec3::new(next() * scale, next() * 0.3, next() * scale * 1.5));
+        if vertical {
+            let c = next() * 0.1;
+            t.iter_mut().for_each(|p| p.x = c);
+        }
+        t
+    }
+
     #[test]
     fn footprint_heights_match_the_clipped_polygon() {
         // The exact heights without a polygon against Sutherland–Hodgman clipping, on random
@@ -791,13 +805,7 @@ pub(crate) mod tests {
         let half = Vec3::new(0.06, 0.05, 0.13);
         let (mut both, mut covering) = (0, 0);
         for k in 0..50_000 {
-            let scale = if k % 10 == 0 { 2.0 } else { 0.3 };
-            let mut t: Tri =
-                [0; 3].map(|_| Vec3::new(next() * scale, next() * 0.3, next() * scale * 1.5));
-            if k % 7 == 0 {
-                let c = next() * 0.1;
-                t.iter_mut().for_each(|p| p.x = c);
-            }
+            let t = around_footprint(&mut next, k % 10 == 0, k % 7 == 0);
             let lo = t[0].min(t[1]).min(t[2]);
             let hi = t[0].max(t[1]).max(t[2]);
             let poly = clip_to_footprint(&t, half, lo, hi);
@@ -850,13 +858,7 @@ pub(crate) mod tests {
         let half = Vec3::new(0.06, 0.05, 0.13);
         let (mut corner, mut edges, mut both) = (0, 0, 0);
         for k in 0..60_000 {
-            let scale = if k % 8 == 0 { 2.0 } else { 0.3 };
-            let mut t: Tri =
-                [0; 3].map(|_| Vec3::new(next() * scale, next() * 0.3, next() * scale * 1.5));
-            if k % 11 == 0 {
-                let c = next() * 0.1;
-                t.iter_mut().for_each(|p| p.x = c);
-            }
+            let t = around_footprint(&mut next, k % 8 == 0, k % 11 == 0);
             let whole = footprint_height_range(&t, half.x, half.z);
             let top = footprint_top(&t, half.x, half.z);
             match (whole, top) {
