@@ -331,6 +331,12 @@ fn update_crowd(
     }
 }
 
+/// The median of `v` (sorting it), 0 for none.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
 /// What `FootIk::prefetch` gives a crowd (printed, not a criterion figure): 100 more frames, the
 /// solvers hinted three ahead in every other frame, so that the host's drift touches both kinds
 /// alike (separate benchmark runs move by more than the difference); medians of each kind.
@@ -357,10 +363,6 @@ fn crowd_prefetch(
             without.push(took)
         }
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
     let (a, b) = (median(&mut with), median(&mut without));
     eprintln!(
         "crowd: frames with the solvers hinted three ahead {a:.2} ms, without {b:.2} ms (medians of 50 alternating frames each, the updates alone): {:.3}",
@@ -405,10 +407,6 @@ fn crowd_split(
             }
         }
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(0.0)
-    };
     let (lifts, others) = (lift.len(), rest.len());
     let (sum_lift, sum_rest): (f64, f64) = (lift.iter().sum(), rest.iter().sum());
     eprintln!(
