@@ -178,7 +178,9 @@ proptest! {
     }
 
     #[test]
-    fn profile_equals_separate_sweeps((mesh, sweeps) in rough_heightfield().prop_flat_map(|m| { let s = vertical_sweeps(&m); (Just(m), s) }), count in 1usize..=32, dx in -1.0f32..1.0, dz in -1.0f32..1.0) {
+    fn profile_equals_separate_sweeps((mesh, sweeps) in rough_heightfield().prop_flat_map(|m| { let s = vertical_sweeps(&m); (Just(m), s) }), count in 1usize..=32, dx in -1.0f32..1.0, dz in -1.0f32..1.0, last in 0.0f32..=1.0) {
+        // The last box's reach anywhere from none to the first's: the boxes stop at a sloping
+        // line, as the predictor's do.
         let (bvh, brute) = terrains(&mesh);
         let s = sweeps[0];
         let query = ProfileQuery {
@@ -188,6 +190,7 @@ proptest! {
             half_extents: s.half_extents,
             yaw: s.rotation.to_euler(predict_core::glam::EulerRot::YXZ).0,
             max_distance: s.max_distance,
+            max_distance_last: s.max_distance * last,
         };
         let mut out = [None; 32];
         bvh.profile(&query, &mut out).unwrap();
@@ -362,6 +365,7 @@ fn empty_terrain_misses_everything() {
         half_extents: Vec3::splat(0.1),
         yaw: 0.0,
         max_distance: 1.0,
+        max_distance_last: 1.0,
     };
     let mut out = [None; 4];
     t.profile(&q, &mut out).unwrap();
@@ -392,6 +396,7 @@ fn profile_times_tell_faces_apart_at_any_yaw() {
             half_extents: Vec3::new(0.05, 0.05, 0.1),
             yaw,
             max_distance: 1.0,
+            max_distance_last: 1.0,
         };
         let mut full = [None; 8];
         terrain.profile(&q, &mut full).unwrap();
@@ -567,6 +572,7 @@ fn bad_input_and_queries_are_refused() {
         half_extents: Vec3::splat(0.1),
         yaw: 0.0,
         max_distance: 1.0,
+        max_distance_last: 1.0,
     };
     let mut out = [None; 4];
     assert_eq!(
@@ -576,6 +582,37 @@ fn bad_input_and_queries_are_refused() {
             capacity: 4
         }
     );
+    // Either reach is named when bad.
+    let mut out = [None; 5];
+    for (q, e) in [
+        (
+            ProfileQuery {
+                max_distance_last: f32::NAN,
+                ..q
+            },
+            TerrainError::NonFiniteQuery("max_distance_last"),
+        ),
+        (
+            ProfileQuery {
+                max_distance_last: -0.5,
+                ..q
+            },
+            TerrainError::NegativeQuery("max_distance_last"),
+        ),
+        (
+            ProfileQuery {
+                max_distance: f32::INFINITY,
+                ..q
+            },
+            TerrainError::NonFiniteQuery("max_distance"),
+        ),
+    ] {
+        assert_eq!(terrain.profile(&q, &mut out).unwrap_err(), e);
+        assert_eq!(
+            terrain.to_brute_force().profile(&q, &mut out).unwrap_err(),
+            e
+        );
+    }
     // Ray batches: a bad origin or distance is named, and a batch must fit its limit and `out`,
     // from the BVH and from the trait's default alike.
     let brute = terrain.to_brute_force();

@@ -179,6 +179,7 @@ fn benches(c: &mut Criterion) {
                 half_extents: FOOT,
                 yaw,
                 max_distance: 1.2,
+                max_distance_last: 1.2,
             }
         })
         .collect();

@@ -18,7 +18,9 @@ pub struct TransitionPoint {
     pub progress: f32,
     /// Ground (sole) height there, world space; meaningless when `hit` is false.
     pub height: f32,
-    /// Whether the sweep found ground (a gap gives no point).
+    /// Whether the sweep found ground above the straight line from the start's sole to the
+    /// landing's. Ground on or below that line cannot shape the filtered path (the upper hull
+    /// of start, points and end), so the sweep reaches no further; a gap gives no point either.
     pub hit: bool,
 }
 
@@ -95,8 +97,10 @@ pub fn profile_swing<T: Terrain + ?Sized>(
         let half = foot_box_half_extents(config);
         let margin = 0.02;
         let bottom = top_end + config.transition_height_threshold + margin;
-        let reach = bottom - (start_sole.min(end_sole) - config.vertical_trace_height);
         let at = |k: usize| start.lerp(end, k as f32 / (count + 1) as f32);
+        // Ground on or below the straight line from the start's sole to the landing's is never
+        // on the upper hull of start, points and end: each box sweeps down to that line only.
+        let chord = |k: usize| start_sole + (end_sole - start_sole) * k as f32 / (count + 1) as f32;
         let (a, b) = (at(1), at(count));
         let query = ProfileQuery {
             start: Vec3::new(a.x, bottom + half.y, a.z),
@@ -104,7 +108,8 @@ pub fn profile_swing<T: Terrain + ?Sized>(
             count,
             half_extents: half,
             yaw,
-            max_distance: reach.max(0.0),
+            max_distance: (bottom - chord(1)).max(0.0),
+            max_distance_last: (bottom - chord(count)).max(0.0),
         };
         out.query = Some(query);
         let mut hits: [Option<ProfileHit>; MAX_TRANSITIONS] = [None; MAX_TRANSITIONS];

@@ -825,10 +825,14 @@ impl TriangleTerrain {
         // World height of each box's bottom; +∞ past the last box, which then never holds the
         // floor below.
         let mut bottoms = [f32::INFINITY; MAX_PROFILE_SAMPLES];
+        // How far each box may still fall: its reach, then its best hit's time.
+        let mut limits = [0.0; MAX_PROFILE_SAMPLES];
         let (mut lmin, mut lmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union in the box frame
         let (mut wmin, mut wmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union centres, world
         for i in 0..n {
-            let c = query.sweep(i).center;
+            let sweep = query.sweep(i);
+            let c = sweep.center;
+            limits[i] = sweep.max_distance;
             let d = c - origin;
             offsets[i] = Vec3::new(d.dot(ax), d.y, d.dot(az));
             bottoms[i] = c.y - half.y;
@@ -864,7 +868,6 @@ impl TriangleTerrain {
             (lmin.x - half.x - 1e-4, lmax.x + half.x + 1e-4),
             (lmin.z - half.z - 1e-4, lmax.z + half.z + 1e-4),
         );
-        let mut limits = [query.max_distance; MAX_PROFILE_SAMPLES];
         let mut best: [Option<Pending>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
         // Lowest height any box can still improve on; nodes wholly below it are skipped.
         // (All the slots four at a time: cheaper than a loop over the boxes, and it runs

@@ -34,6 +34,8 @@
 //! assert_eq!(hits.map(|h| h.map(|h| h.distance)), [Some(1.0), Some(0.5), None]);
 //!
 //! // Five foot boxes from (0, 0.3, 0) to (0, 0.3, 1), swept down together: times of impact only.
+//! // Their reach falls from 1 m for the first to 0.2 m for the last (1, 0.8, 0.6, 0.4, 0.2 m),
+//! // so the last stops 5 cm short of the ground.
 //! let query = ProfileQuery {
 //!     start: Vec3::new(0.0, 0.3, 0.0),
 //!     end: Vec3::new(0.0, 0.3, 1.0),
@@ -41,10 +43,12 @@
 //!     half_extents: Vec3::new(0.06, 0.05, 0.13),
 //!     yaw: 0.0,
 //!     max_distance: 1.0,
+//!     max_distance_last: 0.2,
 //! };
 //! let mut times = [None; 5];
 //! terrain.profile_times(&query, &mut times)?;
-//! assert!(times.iter().all(|h| h.is_some_and(|h| (h.time_of_impact - 0.25).abs() < 1e-6)));
+//! assert!(times[..4].iter().all(|h| h.is_some_and(|h| (h.time_of_impact - 0.25).abs() < 1e-6)));
+//! assert!(times[4].is_none());
 //! # Ok::<(), predict_core::terrain::TerrainError>(())
 //! ```
 

@@ -125,8 +125,13 @@ pub struct ProfileQuery {
     pub half_extents: Vec3,
     /// Yaw of every box about +Y, radians.
     pub yaw: f32,
-    /// How far down each box sweeps, metres.
+    /// How far down the first box sweeps, metres.
     pub max_distance: f32,
+    /// How far down the last box sweeps, metres: the reach changes evenly from box to box,
+    /// so the boxes stop at a straight line (the predictor's from the swing's start to its
+    /// landing, below which no ground can shape the swing). Equal to `max_distance` for one
+    /// reach for all.
+    pub max_distance_last: f32,
 }
 
 impl ProfileQuery {
@@ -142,7 +147,7 @@ impl ProfileQuery {
             self.start.lerp(self.end, s),
             self.half_extents,
             self.yaw,
-            self.max_distance,
+            self.max_distance + (self.max_distance_last - self.max_distance) * s,
         )
     }
 
@@ -154,6 +159,7 @@ impl ProfileQuery {
             return Err(TerrainError::NonFiniteQuery("yaw"));
         }
         distance(self.max_distance, "max_distance")?;
+        distance(self.max_distance_last, "max_distance_last")?;
         let capacity = capacity.min(MAX_PROFILE_SAMPLES);
         if self.count > capacity {
             return Err(TerrainError::TooManySamples {
