@@ -979,9 +979,11 @@ impl TriangleTerrain {
                             continue;
                         }
                         let t = super::narrow::offset(&local, offsets[b]);
-                        if best[b].is_some()
-                            && let Some((gx, gz)) = slope
-                        {
+                        // The plane at the footprint's uphill corner, within the triangle's
+                        // bounds: as high as the triangle can reach under this box. Below the
+                        // box's reach (its best hit's, or the line the boxes stop at) it cannot
+                        // raise the box.
+                        if let Some((gx, gz)) = slope {
                             let x = if gx > 0.0 {
                                 min(bhi.x, half.x)
                             } else {
