@@ -7,7 +7,7 @@ use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::terrain::{
     BoxSweep, BruteForceTerrain, HitStatus, MAX_RAY_BATCH, PATCH_TRIANGLES, ProfileHit,
-    ProfileQuery, Ray, SweepHit, Terrain, TrianglePatch, TriangleTerrain,
+    ProfileQuery, Ray, RayHit, SweepHit, Terrain, TerrainError, TrianglePatch, TriangleTerrain,
 };
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
@@ -20,6 +20,42 @@ fn terrains(mesh: &TestMesh) -> (TriangleTerrain, BruteForceTerrain) {
     let bvh = TriangleTerrain::new(mesh.vertices.clone(), mesh.triangles.clone()).unwrap();
     let brute = bvh.to_brute_force();
     (bvh, brute)
+}
+
+/// A terrain with only the queries the trait requires: the rest are the trait's defaults.
+struct Plain<'a>(&'a BruteForceTerrain);
+
+impl Terrain for Plain<'_> {
+    fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
+        self.0.sweep_box(sweep)
+    }
+
+    fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
+        self.0.cast_ray(ray)
+    }
+
+    fn profile(
+        &self,
+        query: &ProfileQuery,
+        out: &mut [Option<SweepHit>],
+    ) -> Result<(), TerrainError> {
+        self.0.profile(query, out)
+    }
+}
+
+/// A sweep asked for its time alone gives the whole sweep's time, status and triangle: from the
+/// BVH, the brute force and the trait's default.
+fn same_time(
+    bvh: &TriangleTerrain,
+    brute: &BruteForceTerrain,
+    s: &BoxSweep,
+    hit: Option<SweepHit>,
+) -> Result<(), TestCaseError> {
+    let want = hit.as_ref().map(ProfileHit::from);
+    prop_assert_eq!(bvh.sweep_box_time(s).unwrap(), want, "{:?}", s);
+    prop_assert_eq!(brute.sweep_box_time(s).unwrap(), want, "{:?}", s);
+    prop_assert_eq!(Plain(brute).sweep_box_time(s).unwrap(), want, "{:?}", s);
+    Ok(())
 }
 
 fn same(a: Option<SweepHit>, b: Option<SweepHit>) -> Result<(), TestCaseError> {
@@ -136,7 +172,9 @@ proptest! {
     fn bvh_matches_brute_force_vertical((mesh, sweeps) in rough_heightfield().prop_flat_map(|m| { let s = vertical_sweeps(&m); (Just(m), s) })) {
         let (bvh, brute) = terrains(&mesh);
         for s in &sweeps {
-            prop_assert_eq!(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap(), "{:?}", s);
+            let hit = bvh.sweep_box(s).unwrap();
+            prop_assert_eq!(hit, brute.sweep_box(s).unwrap(), "{:?}", s);
+            same_time(&bvh, &brute, s, hit)?;
         }
     }
 
@@ -144,7 +182,9 @@ proptest! {
     fn bvh_matches_brute_force_general(mesh in prop_oneof![rough_heightfield(), triangle_soup()], sweeps in general_sweeps(), flat in flat_sweeps()) {
         let (bvh, brute) = terrains(&mesh);
         for s in sweeps.iter().chain(&flat) {
-            prop_assert_eq!(bvh.sweep_box(s).unwrap(), brute.sweep_box(s).unwrap(), "{:?}", s);
+            let hit = bvh.sweep_box(s).unwrap();
+            prop_assert_eq!(hit, brute.sweep_box(s).unwrap(), "{:?}", s);
+            same_time(&bvh, &brute, s, hit)?;
         }
     }
 
@@ -251,6 +291,11 @@ proptest! {
             };
             if let Some(hit) = patch.sweep_box(&sole) {
                 prop_assert_eq!(hit.unwrap(), bvh.sweep_box(&sole).unwrap(), "{:?}", sole);
+            }
+            // Times only: the same hits, covered where the whole sweeps are.
+            for q in [&upright, s, &sole] {
+                let full = patch.sweep_box(q).map(|h| h.unwrap().map(|h| ProfileHit::from(&h)));
+                prop_assert_eq!(patch.sweep_box_time(q).map(Result::unwrap), full, "{:?}", q);
             }
         }
         let reach = reach.min(span.y * 0.9);
@@ -534,7 +579,6 @@ fn degenerate_triangles_are_skipped_and_counted() {
 
 #[test]
 fn bad_input_and_queries_are_refused() {
-    use predict_core::terrain::TerrainError;
     let (mut v, t) = flat(0.0, 1.0, Vec3::ZERO);
     assert_eq!(
         TriangleTerrain::new(v.clone(), vec![[0, 1, 9]]).unwrap_err(),

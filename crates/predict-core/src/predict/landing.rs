@@ -122,7 +122,7 @@ fn rest_foot<T: Terrain + ?Sized>(
         direction: Vec3::NEG_Y,
         max_distance: lift + config.vertical_trace_height,
     };
-    match terrain.sweep_box(&sweep) {
+    match terrain.sweep_box_time(&sweep) {
         Ok(Some(h)) if h.status == HitStatus::Clear => (ground + lift - h.time_of_impact, normal),
         // Touching already at the lifted start, or nothing found: stay level on the box's rest.
         _ => (sole, Vec3::Y),
@@ -288,6 +288,13 @@ impl<T: Terrain + ?Sized> Terrain for Local<'_, T> {
         match self.patch.and_then(|p| p.sweep_box(sweep)) {
             Some(hit) => hit,
             None => self.terrain.sweep_box(sweep),
+        }
+    }
+
+    fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
+        match self.patch.and_then(|p| p.sweep_box_time(sweep)) {
+            Some(hit) => hit,
+            None => self.terrain.sweep_box_time(sweep),
         }
     }
 

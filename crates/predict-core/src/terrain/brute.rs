@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 use glam::Vec3;
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
-use super::query::{BoxSweep, ProfileQuery, Ray, RayHit, SweepHit};
+use super::query::{BoxSweep, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
 use super::{Terrain, TerrainError};
 
 /// Triangles without any acceleration structure. Slow, simple and exact: the oracle that the
@@ -44,6 +44,18 @@ impl Terrain for BruteForceTerrain {
         );
         let best = q.complete(&self.mesh, best);
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
+    }
+
+    fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
+        let q = PreparedSweep::new(sweep)?;
+        let (mut best, mut limit) = (None, q.max_distance);
+        q.nearest_in(
+            &self.mesh,
+            0..self.mesh.triangles.len(),
+            &mut limit,
+            &mut best,
+        );
+        Ok(q.complete_time(&self.mesh, best))
     }
 
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {

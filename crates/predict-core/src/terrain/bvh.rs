@@ -537,6 +537,17 @@ impl Terrain for TriangleTerrain {
         Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
     }
 
+    fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
+        let q = PreparedSweep::new(sweep)?;
+        let mut best: Option<(super::narrow::LocalHit, u32)> = None;
+        self.nearest_first::<true>(
+            q.max_distance,
+            |n, limit| q.enter(n.min, n.max, limit),
+            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
+        );
+        Ok(q.complete_time(&self.mesh, best))
+    }
+
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
         let q = PreparedRay::new(ray)?;
         let mut best: Option<(f32, bool, u32)> = None;

@@ -6,7 +6,7 @@ use glam::{Mat3, Vec3};
 
 use super::TerrainError;
 use super::narrow::{self, LocalHit, Tri};
-use super::query::{BoxSweep, Ray, RayHit, is_vertical};
+use super::query::{BoxSweep, HitStatus, ProfileHit, Ray, RayHit, is_vertical};
 
 /// Vertices and counter-clockwise triangles, validated.
 #[derive(Clone, Debug, Default)]
@@ -248,15 +248,55 @@ impl PreparedSweep {
             let point = narrow::contact_point(&t, &self.basis, self.half, self.dir * h.toi);
             return Some((LocalHit { point, ..h }, tri));
         }
-        // The full test again, bounded by the time found: the same hit, with its contact.
-        let full = self
-            .test(&mesh.corners(tri as usize), h.toi)
-            .map_or(h, |f| LocalHit {
+        // The full test again, bounded by the time found: the same hit, with its contact (or,
+        // should rounding lose it there, the hit by its time, on the face's side it found).
+        let corners = mesh.corners(tri as usize);
+        let full = self.test(&corners, h.toi).map_or(
+            LocalHit {
+                back_face: self.meets_back(&corners),
+                ..h
+            },
+            |f| LocalHit {
                 toi: h.toi,
                 start_inside: h.start_inside,
                 ..f
-            });
+            },
+        );
         Some((full, tri))
+    }
+
+    /// What [`complete`](Self::complete) reports of the hit kept, without its contact: its time,
+    /// how the box met it, and its triangle (as `nearest_in` numbered it).
+    #[inline]
+    pub(crate) fn complete_time(
+        &self,
+        mesh: &impl Triangles,
+        best: Option<(LocalHit, u32)>,
+    ) -> Option<ProfileHit> {
+        let (h, tri) = best?;
+        let back_face = if self.vertical || self.flat.is_some() {
+            self.meets_back(&mesh.corners(tri as usize))
+        } else {
+            h.back_face // the 13 axes' test found it whole
+        };
+        Some(ProfileHit {
+            time_of_impact: h.toi,
+            triangle: tri,
+            status: HitStatus::of(h.start_inside, back_face),
+        })
+    }
+
+    /// Whether a box moving straight down (upright, or a flat one in its level frame) meets the
+    /// back of this triangle: the face's side in the frame the footprint test works in, as that
+    /// test finds it.
+    #[inline]
+    fn meets_back(&self, corners: &[Vec3; 3]) -> bool {
+        let t = narrow::offset(corners, self.origin);
+        let t = match &self.flat {
+            Some(f) => f.tri(&t),
+            None => narrow::to_box_frame(&t, self.basis.x_axis, self.basis.z_axis),
+        };
+        narrow::face_normal(&t).y < 0.0
     }
 
     /// The narrow phase against one triangle (world-space corners).

@@ -84,6 +84,17 @@ pub trait Terrain {
     /// [`TerrainError`] for a query with non-finite numbers, a negative size or a zero direction.
     fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError>;
 
+    /// As [`sweep_box`](Self::sweep_box), with the hit's time of impact, status and triangle
+    /// only: what a caller that needs how far the box moves asks (the predictor, dropping a
+    /// tilted sole onto the ground). A terrain may answer it faster by not working out the
+    /// contact point and normal; the default asks `sweep_box` and keeps those three.
+    ///
+    /// # Errors
+    /// As [`sweep_box`](Self::sweep_box).
+    fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
+        Ok(self.sweep_box(sweep)?.map(|h| ProfileHit::from(&h)))
+    }
+
     /// The first triangle a ray meets within its length (both faces count).
     ///
     /// # Errors

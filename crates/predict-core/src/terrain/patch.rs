@@ -5,7 +5,9 @@ use glam::Vec3;
 use super::TerrainError;
 use super::mesh::{PreparedRay, PreparedSweep, Triangles, first};
 use super::narrow;
-use super::query::{BoxSweep, MAX_RAY_BATCH, Ray, RayHit, SweepHit, validate_ray_batch};
+use super::query::{
+    BoxSweep, MAX_RAY_BATCH, ProfileHit, Ray, RayHit, SweepHit, validate_ray_batch,
+};
 
 /// Most triangles a [`TrianglePatch`] holds.
 pub const PATCH_TRIANGLES: usize = 64;
@@ -122,6 +124,31 @@ impl TrianglePatch {
         let best = q.complete(self, best);
         Some(Ok(best.map(|(h, slot)| {
             SweepHit::from_local(&h, q.origin, self.index[slot as usize])
+        })))
+    }
+
+    /// [`Terrain::sweep_box_time`](super::Terrain::sweep_box_time) from the patch, or `None`
+    /// when the sweep reaches past the patch's box.
+    ///
+    /// # Errors
+    /// As the terrain's (inside the `Some`).
+    pub fn sweep_box_time(
+        &self,
+        sweep: &BoxSweep,
+    ) -> Option<Result<Option<ProfileHit>, TerrainError>> {
+        let q = match PreparedSweep::new(sweep) {
+            Ok(q) => q,
+            Err(e) => return Some(Err(e)),
+        };
+        let (lo, hi) = q.swept_bounds();
+        if !self.covers(lo, hi) {
+            return None;
+        }
+        let (mut best, mut limit) = (None, q.max_distance);
+        q.nearest_in(self, 0..self.len, &mut limit, &mut best);
+        Some(Ok(q.complete_time(self, best).map(|h| ProfileHit {
+            triangle: self.index[h.triangle as usize],
+            ..h
         })))
     }
 

@@ -220,6 +220,17 @@ pub enum HitStatus {
 }
 
 impl HitStatus {
+    /// A start inside, else a back face, else a clean contact.
+    pub(crate) fn of(start_inside: bool, back_face: bool) -> Self {
+        if start_inside {
+            Self::StartInside
+        } else if back_face {
+            Self::BackFace
+        } else {
+            Self::Clear
+        }
+    }
+
     /// Whether the hit is a clean front-face contact from outside.
     #[must_use]
     pub fn is_clear(self) -> bool {
@@ -244,13 +255,7 @@ pub struct SweepHit {
 
 impl SweepHit {
     pub(crate) fn from_local(h: &LocalHit, origin: Vec3, triangle: u32) -> Self {
-        let status = if h.start_inside {
-            HitStatus::StartInside
-        } else if h.back_face {
-            HitStatus::BackFace
-        } else {
-            HitStatus::Clear
-        };
+        let status = HitStatus::of(h.start_inside, h.back_face);
         Self {
             time_of_impact: h.toi,
             point: origin + h.point,
@@ -267,8 +272,9 @@ impl SweepHit {
     }
 }
 
-/// One box's hit in [`Terrain::profile_times`](super::Terrain::profile_times): a
-/// [`SweepHit`] without its contact point and normal.
+/// One box's hit in [`Terrain::profile_times`](super::Terrain::profile_times) and
+/// [`Terrain::sweep_box_time`](super::Terrain::sweep_box_time): a [`SweepHit`] without its
+/// contact point and normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProfileHit {
     /// Distance moved before contact, metres (0 when the box started touching).
