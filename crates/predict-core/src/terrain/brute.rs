@@ -5,6 +5,7 @@ use alloc::vec::Vec;
 use glam::Vec3;
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
+use super::narrow::LocalHit;
 use super::query::{BoxSweep, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
 use super::{Terrain, TerrainError};
 
@@ -32,8 +33,15 @@ impl BruteForceTerrain {
     }
 }
 
-impl Terrain for BruteForceTerrain {
-    fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
+impl BruteForceTerrain {
+    /// A sweep's first hit by its time, over every triangle, handed to `finish` (which completes
+    /// it with `complete` or `complete_time`).
+    #[inline]
+    fn search<R>(
+        &self,
+        sweep: &BoxSweep,
+        finish: impl FnOnce(&PreparedSweep, Option<(LocalHit, u32)>) -> R,
+    ) -> Result<R, TerrainError> {
         let q = PreparedSweep::new(sweep)?;
         let (mut best, mut limit) = (None, q.max_distance);
         q.nearest_in(
@@ -42,20 +50,20 @@ impl Terrain for BruteForceTerrain {
             &mut limit,
             &mut best,
         );
-        let best = q.complete(&self.mesh, best);
-        Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
+        Ok(finish(&q, best))
+    }
+}
+
+impl Terrain for BruteForceTerrain {
+    fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
+        self.search(sweep, |q, best| {
+            let best = q.complete(&self.mesh, best);
+            best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri))
+        })
     }
 
     fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
-        let q = PreparedSweep::new(sweep)?;
-        let (mut best, mut limit) = (None, q.max_distance);
-        q.nearest_in(
-            &self.mesh,
-            0..self.mesh.triangles.len(),
-            &mut limit,
-            &mut best,
-        );
-        Ok(q.complete_time(&self.mesh, best))
+        self.search(sweep, |q, best| q.complete_time(&self.mesh, best))
     }
 
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {

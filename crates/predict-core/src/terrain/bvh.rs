@@ -525,27 +525,14 @@ fn widen(bin: &[Node]) -> (Vec<Quad>, usize, usize) {
 
 impl Terrain for TriangleTerrain {
     fn sweep_box(&self, sweep: &BoxSweep) -> Result<Option<SweepHit>, TerrainError> {
-        let q = PreparedSweep::new(sweep)?;
-        let mut best: Option<(super::narrow::LocalHit, u32)> = None;
-        // A box's sweep descends through several children at once: touched as pushed.
-        self.nearest_first::<true>(
-            q.max_distance,
-            |n, limit| q.enter(n.min, n.max, limit),
-            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
-        );
-        let best = q.complete(&self.mesh, best);
-        Ok(best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri)))
+        self.sweep_search(sweep, |q, best| {
+            let best = q.complete(&self.mesh, best);
+            best.map(|(h, tri)| SweepHit::from_local(&h, q.origin, tri))
+        })
     }
 
     fn sweep_box_time(&self, sweep: &BoxSweep) -> Result<Option<ProfileHit>, TerrainError> {
-        let q = PreparedSweep::new(sweep)?;
-        let mut best: Option<(super::narrow::LocalHit, u32)> = None;
-        self.nearest_first::<true>(
-            q.max_distance,
-            |n, limit| q.enter(n.min, n.max, limit),
-            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
-        );
-        Ok(q.complete_time(&self.mesh, best))
+        self.sweep_search(sweep, |q, best| q.complete_time(&self.mesh, best))
     }
 
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError> {
@@ -798,6 +785,27 @@ impl Terrain for TriangleTerrain {
             });
         }
         Ok(())
+    }
+}
+
+impl TriangleTerrain {
+    /// A sweep's first hit by its time, handed to `finish` (which completes it with `complete`
+    /// or `complete_time`).
+    #[inline]
+    fn sweep_search<R>(
+        &self,
+        sweep: &BoxSweep,
+        finish: impl FnOnce(&PreparedSweep, Option<(super::narrow::LocalHit, u32)>) -> R,
+    ) -> Result<R, TerrainError> {
+        let q = PreparedSweep::new(sweep)?;
+        let mut best = None;
+        // A box's sweep descends through several children at once: touched as pushed.
+        self.nearest_first::<true>(
+            q.max_distance,
+            |n, limit| q.enter(n.min, n.max, limit),
+            |tris, limit| q.nearest_in(&self.mesh, tris, limit, &mut best),
+        );
+        Ok(finish(&q, best))
     }
 }
 

@@ -111,20 +111,10 @@ impl TrianglePatch {
     /// # Errors
     /// As the terrain's (inside the `Some`).
     pub fn sweep_box(&self, sweep: &BoxSweep) -> Option<Result<Option<SweepHit>, TerrainError>> {
-        let q = match PreparedSweep::new(sweep) {
-            Ok(q) => q,
-            Err(e) => return Some(Err(e)),
-        };
-        let (lo, hi) = q.swept_bounds();
-        if !self.covers(lo, hi) {
-            return None;
-        }
-        let (mut best, mut limit) = (None, q.max_distance);
-        q.nearest_in(self, 0..self.len, &mut limit, &mut best);
-        let best = q.complete(self, best);
-        Some(Ok(best.map(|(h, slot)| {
-            SweepHit::from_local(&h, q.origin, self.index[slot as usize])
-        })))
+        self.search(sweep, |q, best| {
+            q.complete(self, best)
+                .map(|(h, slot)| SweepHit::from_local(&h, q.origin, self.index[slot as usize]))
+        })
     }
 
     /// [`Terrain::sweep_box_time`](super::Terrain::sweep_box_time) from the patch, or `None`
@@ -136,6 +126,22 @@ impl TrianglePatch {
         &self,
         sweep: &BoxSweep,
     ) -> Option<Result<Option<ProfileHit>, TerrainError>> {
+        self.search(sweep, |q, best| {
+            q.complete_time(self, best).map(|h| ProfileHit {
+                triangle: self.index[h.triangle as usize],
+                ..h
+            })
+        })
+    }
+
+    /// A sweep's first hit by its time over the patch's triangles (numbered by slot, not by the
+    /// terrain's index), handed to `finish`; `None` when the sweep reaches past the patch's box.
+    #[inline]
+    fn search<R>(
+        &self,
+        sweep: &BoxSweep,
+        finish: impl FnOnce(&PreparedSweep, Option<(narrow::LocalHit, u32)>) -> R,
+    ) -> Option<Result<R, TerrainError>> {
         let q = match PreparedSweep::new(sweep) {
             Ok(q) => q,
             Err(e) => return Some(Err(e)),
@@ -146,10 +152,7 @@ impl TrianglePatch {
         }
         let (mut best, mut limit) = (None, q.max_distance);
         q.nearest_in(self, 0..self.len, &mut limit, &mut best);
-        Some(Ok(q.complete_time(self, best).map(|h| ProfileHit {
-            triangle: self.index[h.triangle as usize],
-            ..h
-        })))
+        Some(Ok(finish(&q, best)))
     }
 
     /// [`Terrain::cast_rays_down`](super::Terrain::cast_rays_down) from the patch, or `None`
