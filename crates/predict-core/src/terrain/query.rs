@@ -130,7 +130,7 @@ pub struct ProfileQuery {
     /// How far down the last box sweeps, metres: the reach changes evenly from box to box,
     /// so the boxes stop at a straight line (the predictor's from the swing's start to its
     /// landing, below which no ground can shape the swing). Equal to `max_distance` for one
-    /// reach for all.
+    /// reach for all; a query of one box uses `max_distance` alone.
     pub max_distance_last: f32,
 }
 
