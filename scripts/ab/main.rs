@@ -13,6 +13,8 @@
 //!   caches, but branches no predictor has learnt);
 //! - `lift`, `flat`, `stairs`: `predict/lift_event`, `predict/lift_event_without_transitions`
 //!   and `predict/lift_event_stairs`, the same lift-off repeated on 200 clones a round;
+//! - `cold`: `lift` on 4,000 clones a round (35 MB of solvers and debug records, more than the
+//!   last-level cache holds), so that most lift-offs write to state out of cache, as a crowd's do;
 //! - `frame`: `predict/frame`, one solver's mid-swing frame repeated 2,000 times a round.
 //!
 //! Prints `b/a`, the median over rounds of each round's ratio.
@@ -281,7 +283,13 @@ macro_rules! harness {
 
                 /// Seconds per lift-off over 200 clones.
                 pub fn batch(&mut self) -> f64 {
-                    self.pool = (0..200).map(|_| self.before.clone()).collect();
+                    self.batch_of(200)
+                }
+
+                /// Seconds per lift-off over `n` clones (4,000 of them, 35 MB, leave the first
+                /// ones' state out of cache, as a crowd's is).
+                pub fn batch_of(&mut self, n: usize) -> f64 {
+                    self.pool = (0..n).map(|_| self.before.clone()).collect();
                     let clips = [&self.clip];
                     let (ct, legs, root) = &self.at;
                     let times = [*ct];
@@ -290,7 +298,7 @@ macro_rules! harness {
                     for ik in &mut self.pool {
                         black_box(ik.update(&i, &self.terrain, &self.config).unwrap());
                     }
-                    start.elapsed().as_secs_f64() / 200.0
+                    start.elapsed().as_secs_f64() / n as f64
                 }
             }
 
@@ -391,6 +399,14 @@ fn main() {
             let r = alternate(rounds, || a.batch(), || b.batch(), || ());
             ("us a lift-off", 1e6, r)
         }
+        "cold" => {
+            let (mut a, mut b) = (
+                slot_a::Lift::new(false, false),
+                slot_b::Lift::new(false, false),
+            );
+            let r = alternate(rounds, || a.batch_of(4000), || b.batch_of(4000), || ());
+            ("us a lift-off", 1e6, r)
+        }
         "frame" => {
             let mut a = slot_a::Lift::new(false, false).mid_swing();
             let mut b = slot_b::Lift::new(false, false).mid_swing();
@@ -398,7 +414,7 @@ fn main() {
             ("ns a frame", 1e9, r)
         }
         other => {
-            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, flat, stairs or frame");
+            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, cold, flat, stairs or frame");
             std::process::exit(2);
         }
     };

@@ -33,6 +33,15 @@ proptest! {
         let config = PredictConfig::default();
         let mut out = SwingProfile::default();
         let result = profile_swing(&terrain, &ends, &config, &mut out);
+        // A record written over an earlier, longer profile's (only what a profile sets is
+        // written) reads the same as a fresh one: nothing of the earlier profile shows.
+        let mut reused = SwingProfile::default();
+        let longer = SwingEnds { end: start + Vec3::new(1.2 - step.1, 0.0, 1.3 + step.0), ..ends };
+        let _ = profile_swing(&terrain, &longer, &config, &mut reused);
+        prop_assert_eq!(profile_swing(&terrain, &ends, &config, &mut reused), result);
+        prop_assert_eq!(reused.points(), out.points());
+        prop_assert_eq!(reused.hull.points(), out.hull.points());
+        prop_assert_eq!(reused, out);
         let Some(query) = out.query else {
             prop_assert!(result.is_ok());
             return Ok(());

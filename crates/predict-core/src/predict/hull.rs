@@ -11,8 +11,10 @@ pub const MAX_HULL_POINTS: usize = 34;
 
 /// An upper-convex polyline over progress along the swing: `x` is horizontal distance from the
 /// swing start (metres), `y` the ground (sole) height in world space (metres).
-// The length first: a short hull is read in the cache lines its points start in.
-#[derive(Clone, Copy, Debug, PartialEq)]
+// The length first: a short hull is read in the cache lines its points start in. Only the
+// first `len` points mean anything: a hull rebuilt in place writes no more than it keeps, and
+// equality compares those alone.
+#[derive(Clone, Copy)]
 #[repr(C)]
 pub struct UpperHull {
     len: usize,
@@ -28,6 +30,20 @@ impl Default for UpperHull {
     }
 }
 
+impl PartialEq for UpperHull {
+    fn eq(&self, other: &Self) -> bool {
+        self.points() == other.points()
+    }
+}
+
+impl core::fmt::Debug for UpperHull {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("UpperHull")
+            .field("points", &self.points())
+            .finish()
+    }
+}
+
 /// Twice the signed area of the triangle `o, a, b`: positive when `b` is left of `o → a`.
 #[inline]
 fn cross(o: Vec2, a: Vec2, b: Vec2) -> f32 {
@@ -40,24 +56,43 @@ impl UpperHull {
     #[must_use]
     pub fn from_sorted(points: &[Vec2]) -> Self {
         let mut hull = Self::default();
+        hull.set_from_sorted(points);
+        hull
+    }
+
+    /// Makes this the upper hull of `points` (sorted by `x`), as [`from_sorted`](Self::from_sorted)
+    /// does, in place: only the kept points are written (a hull in memory that is not in cache
+    /// costs a write per line).
+    pub fn set_from_sorted(&mut self, points: &[Vec2]) {
+        let mut len = 0;
         for &p in points.iter().take(MAX_HULL_POINTS) {
             // Equal x: keep the higher point only.
-            if hull.len > 0 && hull.points[hull.len - 1].x == p.x {
-                if hull.points[hull.len - 1].y >= p.y {
+            if len > 0 && self.points[len - 1].x == p.x {
+                if self.points[len - 1].y >= p.y {
                     continue;
                 }
-                hull.len -= 1;
+                len -= 1;
             }
             // Drop points that would make a concave (upward-dipping) turn.
-            while hull.len >= 2
-                && cross(hull.points[hull.len - 2], hull.points[hull.len - 1], p) >= 0.0
-            {
-                hull.len -= 1;
+            while len >= 2 && cross(self.points[len - 2], self.points[len - 1], p) >= 0.0 {
+                len -= 1;
             }
-            hull.points[hull.len] = p;
-            hull.len += 1;
+            self.points[len] = p;
+            len += 1;
         }
-        hull
+        self.len = len;
+    }
+
+    /// Empties the hull.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// Makes this a copy of `other`, writing only its points (not the whole array, as `=` does).
+    pub fn assign(&mut self, other: &Self) {
+        let p = other.points();
+        self.points[..p.len()].copy_from_slice(p);
+        self.len = p.len();
     }
 
     /// The hull's vertices, sorted by `x`.
@@ -159,5 +194,33 @@ mod tests {
             ]
         );
         assert_eq!(UpperHull::from_sorted(&[]).height_at(0.0), None);
+    }
+
+    #[test]
+    fn hull_rebuilt_or_assigned_in_place_equals_a_fresh_one() {
+        let long: alloc::vec::Vec<Vec2> = (0..20)
+            .map(|i| {
+                let x = i as f32 * 0.1;
+                Vec2::new(x, -(x - 1.0) * (x - 1.0))
+            })
+            .collect();
+        let short = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.5, 0.2),
+            Vec2::new(1.0, 0.0),
+        ];
+        let fresh = UpperHull::from_sorted(&short);
+        let mut h = UpperHull::from_sorted(&long);
+        assert_eq!(h.points().len(), 20);
+        h.set_from_sorted(&short);
+        assert_eq!(h.points(), fresh.points());
+        assert_eq!(h, fresh);
+        let mut a = UpperHull::from_sorted(&long);
+        a.assign(&fresh);
+        assert_eq!(a.points(), fresh.points());
+        assert_eq!(alloc::format!("{a:?}"), alloc::format!("{fresh:?}"));
+        a.clear();
+        assert_eq!(a, UpperHull::default());
+        assert_eq!(a.height_at(0.3), None);
     }
 }

@@ -869,7 +869,6 @@ impl FootIk {
         debug.raw_landing = Some(ankle_w);
         debug.predicted_duration = r;
         debug.landing = LandingTrace::default();
-        debug.plan = None;
         debug.rejection = None;
         self.queries += 1;
         let result = find_landing(
@@ -919,7 +918,7 @@ impl FootIk {
         foot.lift_remaining = r;
         match result {
             Ok(plan) => {
-                debug.plan = Some(plan);
+                SwingPlan::store(&mut debug.plan, &plan);
                 self.plans[f] = Some(plan);
                 foot.valid = true;
                 // The pelvis: eased over this swing to the lower of the landing and the planted
@@ -948,6 +947,7 @@ impl FootIk {
                 self.pelvis.driver = Some(f);
             }
             Err(why) => {
+                debug.plan = None;
                 debug.rejection = Some(why);
                 self.plans[f] = None;
                 foot.valid = false;

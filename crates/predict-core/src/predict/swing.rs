@@ -41,6 +41,37 @@ pub struct SwingPlan {
 }
 
 impl SwingPlan {
+    /// Stores `plan` in `slot`, in place when it holds a plan already: only the hull's points
+    /// are copied, not its whole array (the debug record a lift-off writes its plan to is
+    /// seldom in cache, and each line written there is a miss).
+    pub(crate) fn store(slot: &mut Option<Self>, plan: &Self) {
+        let Some(d) = slot else {
+            *slot = Some(*plan);
+            return;
+        };
+        let Self {
+            start_tilt,
+            end_tilt,
+            start,
+            direction,
+            distance,
+            start_sole,
+            end_sole,
+            clearance,
+            foot_half,
+            spacing,
+            landing,
+            duration,
+            ref hull,
+        } = *plan;
+        (d.start_tilt, d.end_tilt, d.start, d.direction, d.distance) =
+            (start_tilt, end_tilt, start, direction, distance);
+        (d.start_sole, d.end_sole, d.clearance, d.foot_half) =
+            (start_sole, end_sole, clearance, foot_half);
+        (d.spacing, d.landing, d.duration) = (spacing, landing, duration);
+        d.hull.assign(hull);
+    }
+
     /// The ankle target and the foot's ground tilt at swing progress `u ∈ [0, 1]`, for the
     /// animated ankle and toe (`raw_ankle`, `raw_toe`, world) of a root at height `root_height`:
     /// the raw ankle shifted from the start ground to the landing ground (eased), then lifted so
@@ -109,5 +140,45 @@ impl SwingPlan {
             return self.start_tilt; // level or one slope from lift-off to landing
         }
         self.start_tilt.slerp(self.end_tilt, smootherstep(u))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(hull: &[Vec2], landing: f32) -> SwingPlan {
+        SwingPlan {
+            start_tilt: Quat::IDENTITY,
+            end_tilt: Quat::from_rotation_x(0.1),
+            start: Vec3::ZERO,
+            direction: Vec2::Y,
+            distance: 1.0,
+            start_sole: 0.0,
+            end_sole: 0.1,
+            clearance: 0.02,
+            foot_half: Vec3::new(0.06, 0.05, 0.13),
+            spacing: 0.1,
+            landing: Vec3::new(0.0, landing, 1.0),
+            duration: 0.5,
+            hull: UpperHull::from_sorted(hull),
+        }
+    }
+
+    #[test]
+    fn a_plan_stored_over_another_equals_it() {
+        let long: alloc::vec::Vec<Vec2> = (0..12)
+            .map(|i| Vec2::new(i as f32 * 0.1, 0.3 - (i as f32 * 0.1 - 0.5).powi(2)))
+            .collect();
+        let (a, b) = (
+            plan(&long, 0.2),
+            plan(&[Vec2::ZERO, Vec2::new(1.0, 0.1)], 0.1),
+        );
+        let mut slot = None;
+        SwingPlan::store(&mut slot, &a);
+        assert_eq!(slot, Some(a));
+        SwingPlan::store(&mut slot, &b);
+        assert_eq!(slot, Some(b));
+        assert_eq!(slot.unwrap().hull.points(), b.hull.points());
     }
 }

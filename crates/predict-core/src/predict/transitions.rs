@@ -25,13 +25,15 @@ pub struct TransitionPoint {
 }
 
 /// The swing's ground profile: transition points and their filtered hull.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+// Rewritten at every lift-off in a debug record that is usually not in cache: only the points
+// measured are written (not the whole array), and equality and `Debug` see those alone.
+#[derive(Clone, Copy, Default)]
 pub struct SwingProfile {
     /// The profile query that was run (`None` for a swing shorter than one section).
     pub query: Option<ProfileQuery>,
-    /// Transition points, in path order.
-    pub points: [TransitionPoint; MAX_TRANSITIONS],
-    /// How many of `points` are used.
+    /// Transition points, in path order; the first `count` are this profile's.
+    points: [TransitionPoint; MAX_TRANSITIONS],
+    /// How many transition points there are ([`points`](Self::points)).
     pub count: usize,
     /// Upper convex hull of start, transition points with ground, and end.
     pub hull: UpperHull,
@@ -40,10 +42,30 @@ pub struct SwingProfile {
 }
 
 impl SwingProfile {
-    /// The transition points in use.
+    /// The transition points, in path order.
     #[must_use]
     pub fn points(&self) -> &[TransitionPoint] {
-        &self.points[..self.count]
+        &self.points[..self.count.min(MAX_TRANSITIONS)]
+    }
+}
+
+impl PartialEq for SwingProfile {
+    fn eq(&self, other: &Self) -> bool {
+        self.query == other.query
+            && self.points() == other.points()
+            && self.hull == other.hull
+            && self.spacing == other.spacing
+    }
+}
+
+impl core::fmt::Debug for SwingProfile {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("SwingProfile")
+            .field("query", &self.query)
+            .field("points", &self.points())
+            .field("hull", &self.hull)
+            .field("spacing", &self.spacing)
+            .finish()
     }
 }
 
@@ -79,7 +101,12 @@ pub fn profile_swing<T: Terrain + ?Sized>(
         end_sole,
         yaw,
     } = *ends;
-    *out = SwingProfile::default();
+    // Only what this profile sets is written (the record is usually not in cache): the hull
+    // and spacing stay empty until the points are in.
+    out.query = None;
+    out.count = 0;
+    out.hull.clear();
+    out.spacing = 0.0;
     let flat = Vec2::new(end.x - start.x, end.z - start.z);
     let distance = flat.length();
     let top_end = start_sole.max(end_sole);
@@ -153,7 +180,7 @@ pub fn profile_swing<T: Terrain + ?Sized>(
     }
     pts[n] = Vec2::new(distance, end_sole);
     n += 1;
-    out.hull = UpperHull::from_sorted(&pts[..n]);
+    out.hull.set_from_sorted(&pts[..n]);
     out.spacing = distance / (count + 1) as f32;
     Ok(())
 }
