@@ -221,7 +221,10 @@ pub(crate) fn sweep_down_local(t: &Tri, half: Vec3, max_distance: f32) -> Option
 /// search's test (the contact of the one hit kept is worked out by [`sweep_down_local`] after).
 /// The same bounds, heights and comparisons, so the same answer; a level triangle (a floor, a
 /// tread) needs only an overlap test.
-#[inline]
+// Always inlined, with `footprint_top`: the profile's pair loop calls it for every pair that
+// passes its bounds, and as a call it spilled the loop's live values around each one (5 % of
+// the bench's lift-off).
+#[inline(always)]
 pub(crate) fn sweep_down_toi(t: &Tri, half: Vec3, max_distance: f32) -> Option<(f32, bool)> {
     let bottom = -half.y;
     let top = half.y;
@@ -334,7 +337,7 @@ fn lowest_if_above(t: &Tri, half: Vec3, h: f32) -> f32 {
 /// triangle the plane still rises along a side of the rectangle. So when the uphill corner lies
 /// in the triangle it is the answer, and otherwise the clipped edges' ends are. Ground too steep
 /// to divide by, and the rare overlap that neither test sees, take the whole test.
-#[inline]
+#[inline(always)]
 fn footprint_top(t: &Tri, hx: f32, hz: f32) -> Option<f32> {
     let n = face_normal(t);
     if n.y.abs() <= 1e-3 * (n.x.abs() + n.z.abs()) {
