@@ -458,14 +458,28 @@ impl PreparedRay {
         back_face: bool,
         triangle: u32,
     ) -> RayHit {
-        let n = narrow::face_normal(&mesh.corners(triangle as usize)).normalize_or(Vec3::Y);
-        RayHit {
-            distance,
-            point: self.origin + self.dir * distance,
-            normal: if back_face { -n } else { n },
-            triangle,
-            back_face,
-        }
+        ray_hit(mesh, self.origin, self.dir, distance, back_face, triangle)
+    }
+}
+
+/// The hit of the ray from `origin` along unit `dir` at `distance` on `triangle` of `mesh`
+/// ([`PreparedRay::hit`], for a ray validated already: a batch's rays straight down).
+#[inline]
+pub(crate) fn ray_hit(
+    mesh: &impl Triangles,
+    origin: Vec3,
+    dir: Vec3,
+    distance: f32,
+    back_face: bool,
+    triangle: u32,
+) -> RayHit {
+    let n = narrow::face_normal(&mesh.corners(triangle as usize)).normalize_or(Vec3::Y);
+    RayHit {
+        distance,
+        point: origin + dir * distance,
+        normal: if back_face { -n } else { n },
+        triangle,
+        back_face,
     }
 }
 

@@ -3,11 +3,9 @@
 use glam::Vec3;
 
 use super::TerrainError;
-use super::mesh::{PreparedRay, PreparedSweep, Triangles, first};
+use super::mesh::{PreparedSweep, Triangles, first, ray_hit};
 use super::narrow;
-use super::query::{
-    BoxSweep, MAX_RAY_BATCH, ProfileHit, Ray, RayHit, SweepHit, validate_ray_batch,
-};
+use super::query::{BoxSweep, MAX_RAY_BATCH, ProfileHit, RayHit, SweepHit, validate_ray_batch};
 
 /// Most triangles a [`TrianglePatch`] holds.
 pub const PATCH_TRIANGLES: usize = 64;
@@ -203,21 +201,13 @@ impl TrianglePatch {
                 }
             }
         }
+        // The batch is validated: each hit straight from its ray's origin (`NEG_Y` is a unit
+        // direction already, as the ray's validation would leave it).
         for r in 0..k {
-            out[r] = match best[r] {
-                Some((d, back, slot)) => {
-                    let ray =
-                        match PreparedRay::new(&Ray::new(origins[r], Vec3::NEG_Y, max_distance)) {
-                            Ok(ray) => ray,
-                            Err(e) => return Some(Err(e)),
-                        };
-                    Some(RayHit {
-                        triangle: self.index[slot as usize],
-                        ..ray.hit(self, d, back, slot)
-                    })
-                }
-                None => None,
-            };
+            out[r] = best[r].map(|(d, back, slot)| RayHit {
+                triangle: self.index[slot as usize],
+                ..ray_hit(self, origins[r], Vec3::NEG_Y, d, back, slot)
+            });
         }
         Some(Ok(()))
     }
