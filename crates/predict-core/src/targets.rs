@@ -54,19 +54,21 @@ impl IkTargets {
     }
 
     /// The feet's targets.
+    #[inline]
     #[must_use]
     pub fn feet(&self) -> &[FootTarget] {
         &self.feet[..self.count]
     }
 
     /// The feet's targets, mutable.
+    #[inline]
     pub fn feet_mut(&mut self) -> &mut [FootTarget] {
         &mut self.feet[..self.count]
     }
 
     /// Makes `self` equal to `other`, writing only the feet in use when the counts match: the
     /// entries past the count keep their defaults in both (nothing can change them).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn assign(&mut self, other: &Self) {
         let n = other.count;
         if self.count != n {

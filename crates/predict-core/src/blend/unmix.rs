@@ -15,6 +15,7 @@ pub struct PerClip {
 
 impl Deref for PerClip {
     type Target = [f32];
+    #[inline]
     fn deref(&self) -> &[f32] {
         &self.values[..self.len]
     }
@@ -22,6 +23,7 @@ impl Deref for PerClip {
 
 impl Index<usize> for PerClip {
     type Output = f32;
+    #[inline]
     fn index(&self, i: usize) -> &f32 {
         &self.values[..self.len][i]
     }

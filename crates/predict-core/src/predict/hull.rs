@@ -96,6 +96,7 @@ impl UpperHull {
     }
 
     /// The hull's vertices, sorted by `x`.
+    #[inline]
     #[must_use]
     pub fn points(&self) -> &[Vec2] {
         &self.points[..self.len]

@@ -992,6 +992,7 @@ impl FootIk {
 }
 
 /// Real seconds until landing from each clip's own remaining swing time (see `update`).
+#[inline(always)]
 fn real_remaining(group: &SyncGroup, remaining: &PerClip) -> f32 {
     let leader_length = group.lengths()[group.leader()];
     let (mut sum, mut weight) = (0.0, 0.0);
