@@ -286,18 +286,19 @@ impl TriangleTerrain {
     }
 
     /// Starts loading what visiting node `i` will read (both lines of its children's quad, or
-    /// every corner of its leaf's triangles), so that the misses of the nodes pushed together
-    /// overlap instead of each waiting until its node is popped. Plain loads: the values are
-    /// thrown away.
+    /// its leaf's triangles and their corners, through the first and last triangle), so that
+    /// the misses of the nodes pushed together overlap instead of each waiting until its node
+    /// is popped. Plain loads: the values are thrown away.
     #[inline(always)]
     fn touch(&self, i: u32) {
         let node = self.node(i);
         let v = if node.count > 0 {
+            // The first and last triangles: their indices span the leaf's (a line or two), and
+            // their corners, in first-use order, the lines most of its vertices sit in.
             let v = &self.mesh.vertices;
-            self.mesh.triangles[self.leaf(node)]
-                .iter()
-                .map(|&[a, b, c]| v[a as usize].y + v[b as usize].y + v[c as usize].y)
-                .sum()
+            let t = &self.mesh.triangles[self.leaf(node)];
+            let corners = |[a, b, c]: [u32; 3]| v[a as usize].y + v[b as usize].y + v[c as usize].y;
+            corners(t[0]) + corners(t[t.len() - 1])
         } else {
             let quad = &self.nodes[node.first as usize].0;
             quad[0].min.x + quad[2].min.x
