@@ -33,8 +33,8 @@ pub struct SwingProfile {
     pub query: Option<ProfileQuery>,
     /// Transition points, in path order; the first `count` are this profile's.
     points: [TransitionPoint; MAX_TRANSITIONS],
-    /// How many transition points there are ([`points`](Self::points)).
-    pub count: usize,
+    /// How many of `points` are this profile's (at most [`MAX_TRANSITIONS`]).
+    count: usize,
     /// Upper convex hull of start, transition points with ground, and end.
     pub hull: UpperHull,
     /// Distance between neighbouring samples (start, transition points, end), metres.
@@ -45,7 +45,7 @@ impl SwingProfile {
     /// The transition points, in path order.
     #[must_use]
     pub fn points(&self) -> &[TransitionPoint] {
-        &self.points[..self.count.min(MAX_TRANSITIONS)]
+        &self.points[..self.count]
     }
 }
 
