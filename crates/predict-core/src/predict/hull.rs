@@ -63,6 +63,16 @@ impl UpperHull {
     /// Makes this the upper hull of `points` (sorted by `x`), as [`from_sorted`](Self::from_sorted)
     /// does, in place: only the kept points are written (a hull in memory that is not in cache
     /// costs a write per line).
+    ///
+    /// ```
+    /// # use predict_core::glam::Vec2;
+    /// # use predict_core::predict::hull::UpperHull;
+    /// let mut hull = UpperHull::from_sorted(&[Vec2::ZERO, Vec2::new(0.5, 0.3), Vec2::X]);
+    /// // Reused for the next swing: a dip is dropped, nothing of the last hull is left.
+    /// hull.set_from_sorted(&[Vec2::ZERO, Vec2::new(0.5, -0.2), Vec2::X]);
+    /// assert_eq!(hull.points(), &[Vec2::ZERO, Vec2::X]);
+    /// assert_eq!(hull.height_at(0.5), Some(0.0));
+    /// ```
     pub fn set_from_sorted(&mut self, points: &[Vec2]) {
         let mut len = 0;
         for &p in points.iter().take(MAX_HULL_POINTS) {
