@@ -150,7 +150,10 @@ fn benches(c: &mut Criterion) {
         dt,
     );
 
-    // Each routine returns the solver it stepped, so that dropping it is not timed.
+    // Each lift-off steps a fresh clone of the solver in place (`iter_batched_ref`), as an
+    // engine calls `update` on the solver it keeps; the clones are made and dropped untimed.
+    // (Until the fourteenth session the routine took the clone by value and returned it, so
+    // each timed lift-off also moved the 3 KB solver in and out of the routine.)
     let mut g = c.benchmark_group("predict");
     let lift = Sampled::new(&w, &clip, t_lift, dt);
     let lift_stairs = Sampled::new(&on_stairs, &clip, t_stairs, dt);
@@ -166,25 +169,23 @@ fn benches(c: &mut Criterion) {
         );
     }
     g.bench_function("lift_event", |b| {
-        b.iter_batched(
+        b.iter_batched_ref(
             || w.ik.clone(),
-            |mut ik| {
+            |ik| {
                 black_box(ik.update(&lift.input(), &terrain, &config).unwrap());
-                ik
             },
             BatchSize::SmallInput,
         )
     });
     // The lift-off onto the first treads of a staircase (big level faces).
     g.bench_function("lift_event_stairs", |b| {
-        b.iter_batched(
+        b.iter_batched_ref(
             || on_stairs.ik.clone(),
-            |mut ik| {
+            |ik| {
                 black_box(
                     ik.update(&lift_stairs.input(), &stair_terrain, &config)
                         .unwrap(),
                 );
-                ik
             },
             BatchSize::SmallInput,
         )
@@ -196,11 +197,10 @@ fn benches(c: &mut Criterion) {
         ..config
     };
     g.bench_function("lift_event_without_transitions", |b| {
-        b.iter_batched(
+        b.iter_batched_ref(
             || w.ik.clone(),
-            |mut ik| {
+            |ik| {
                 black_box(ik.update(&lift.input(), &terrain, &flat_config).unwrap());
-                ik
             },
             BatchSize::SmallInput,
         )
