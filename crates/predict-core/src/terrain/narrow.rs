@@ -346,17 +346,8 @@ fn footprint_top(t: &Tri, hx: f32, hz: f32) -> Option<f32> {
     // Heights change by −n.x / n.y along x: uphill is +x when n.x and n.y differ in sign.
     let cx = if n.x * n.y < 0.0 { hx } else { -hx };
     let cz = if n.z * n.y < 0.0 { hz } else { -hz };
-    // The corner test of `footprint_height_range`, for one corner.
-    let side = |cx: f32, cz: f32| {
-        let mut inside = true;
-        for i in 0..3 {
-            let (a, b) = (t[i], t[if i == 2 { 0 } else { i + 1 }]);
-            let e = (b.z - a.z) * (cx - a.x) - (b.x - a.x) * (cz - a.z);
-            inside &= e * n.y.signum() >= 0.0;
-        }
-        inside
-    };
-    if side(cx, cz) {
+    let edges = Edges::new(t);
+    if edges.encloses(cx, cz, n.y) {
         let (ymin, ymax) = (
             min(min(t[0].y, t[1].y), t[2].y),
             max(max(t[0].y, t[1].y), t[2].y),
@@ -364,11 +355,11 @@ fn footprint_top(t: &Tri, hx: f32, hz: f32) -> Option<f32> {
         let y = t[0].y - (n.x * (cx - t[0].x) + n.z * (cz - t[0].z)) / n.y;
         return Some(min(max(y, ymin), ymax));
     }
-    let (h, _) = clipped_edge_heights(t, hx, hz);
+    let (h, _) = edges.clipped_heights(hx, hz);
     let h = h.max_element();
     if h > f32::NEG_INFINITY {
         Some(h)
-    } else if side(0.0, 0.0) {
+    } else if edges.encloses(0.0, 0.0, n.y) {
         // No edge meets the rectangle, yet its centre lies in the triangle: the whole
         // rectangle does, and rounding put the uphill corner outside. The whole test decides.
         footprint_height_range(t, hx, hz).map(|(h, _)| h)
@@ -377,46 +368,89 @@ fn footprint_top(t: &Tri, hx: f32, hz: f32) -> Option<f32> {
     }
 }
 
+/// A triangle's three edges, one a lane (edge `i` from corner `i` to the next; the fourth lane
+/// zero): what the corner test and the clipping share.
+struct Edges {
+    ax: Vec4,
+    ay: Vec4,
+    az: Vec4,
+    by: Vec4,
+    dx: Vec4,
+    dy: Vec4,
+    dz: Vec4,
+}
+
+impl Edges {
+    #[inline(always)]
+    fn new(t: &Tri) -> Self {
+        // Coordinate `c` of each edge's start (`next == false`) or end.
+        let lanes = |c: usize, next: bool| {
+            let k = if next { [1, 2, 0] } else { [0, 1, 2] };
+            Vec4::new(t[k[0]][c], t[k[1]][c], t[k[2]][c], 0.0)
+        };
+        let (ax, ay, az) = (lanes(0, false), lanes(1, false), lanes(2, false));
+        let (bx, by, bz) = (lanes(0, true), lanes(1, true), lanes(2, true));
+        Self {
+            ax,
+            ay,
+            az,
+            by,
+            dx: bx - ax,
+            dy: by - ay,
+            dz: bz - az,
+        }
+    }
+
+    /// Whether the point (`cx`, `cz`) lies on the inner side of all three edges, for a triangle
+    /// whose normal has height `ny` (the corner test of [`footprint_height_range`], the same
+    /// numbers, three edges at once).
+    #[inline(always)]
+    fn encloses(&self, cx: f32, cz: f32, ny: f32) -> bool {
+        let e = self.dz * (Vec4::splat(cx) - self.ax) - self.dx * (Vec4::splat(cz) - self.az);
+        (e * Vec4::splat(ny.signum())).cmpge(Vec4::ZERO).bitmask() & 7 == 7
+    }
+
+    /// [`clipped_edge_heights`] of these edges.
+    #[inline(always)]
+    fn clipped_heights(&self, hx: f32, hz: f32) -> (Vec4, Vec4) {
+        let (ax, ay, az) = (self.ax, self.ay, self.az);
+        let (dx, dy, dz) = (self.dx, self.dy, self.dz);
+        // The part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge parallel to a slab
+        // keeps all of itself or nothing.
+        let slab = |p: Vec4, d: Vec4, e: f32| {
+            let parallel = d.cmpeq(Vec4::ZERO);
+            let inv = Vec4::ONE / d;
+            let (u, v) = ((Vec4::splat(-e) - p) * inv, (Vec4::splat(e) - p) * inv);
+            let outside = parallel & p.abs().cmpgt(Vec4::splat(e));
+            (
+                Vec4::select(parallel, Vec4::NEG_INFINITY, u.min(v)),
+                Vec4::select(
+                    parallel,
+                    Vec4::select(outside, Vec4::NEG_ONE, Vec4::INFINITY),
+                    u.max(v),
+                ),
+            )
+        };
+        let (x0, x1) = slab(ax, dx, hx);
+        let (z0, z1) = slab(az, dz, hz);
+        let s0 = x0.max(Vec4::ZERO).max(z0);
+        let s1 = x1.min(Vec4::ONE).min(z1);
+        let edge = s0.cmple(s1) & BVec4A::new(true, true, true, false);
+        let y0 = Vec4::select(s0.cmpeq(Vec4::ZERO), ay, ay + dy * s0);
+        let y1 = Vec4::select(s1.cmpeq(Vec4::ONE), self.by, ay + dy * s1);
+        (
+            Vec4::select(edge, y0.max(y1), Vec4::NEG_INFINITY),
+            Vec4::select(edge, y0.min(y1), Vec4::INFINITY),
+        )
+    }
+}
+
 /// The triangle's three edges clipped to the rectangle `|x| <= hx`, `|z| <= hz` (Liang–Barsky,
 /// one edge a lane, SSE2 where there is one): the highest and lowest heights of each clipped
 /// edge's ends, −∞ and +∞ where an edge misses the rectangle (and in the fourth lane).
 #[inline(always)]
 fn clipped_edge_heights(t: &Tri, hx: f32, hz: f32) -> (Vec4, Vec4) {
-    // Coordinate `c` of each edge's start (`next == false`) or end.
-    let lanes = |c: usize, next: bool| {
-        let k = if next { [1, 2, 0] } else { [0, 1, 2] };
-        Vec4::new(t[k[0]][c], t[k[1]][c], t[k[2]][c], 0.0)
-    };
-    let (ax, ay, az) = (lanes(0, false), lanes(1, false), lanes(2, false));
-    let (bx, by, bz) = (lanes(0, true), lanes(1, true), lanes(2, true));
-    let (dx, dy, dz) = (bx - ax, by - ay, bz - az);
-    // The part `a + d·s`, `s0 <= s <= s1`, inside both slabs. An edge parallel to a slab
-    // keeps all of itself or nothing.
-    let slab = |p: Vec4, d: Vec4, e: f32| {
-        let parallel = d.cmpeq(Vec4::ZERO);
-        let inv = Vec4::ONE / d;
-        let (u, v) = ((Vec4::splat(-e) - p) * inv, (Vec4::splat(e) - p) * inv);
-        let outside = parallel & p.abs().cmpgt(Vec4::splat(e));
-        (
-            Vec4::select(parallel, Vec4::NEG_INFINITY, u.min(v)),
-            Vec4::select(
-                parallel,
-                Vec4::select(outside, Vec4::NEG_ONE, Vec4::INFINITY),
-                u.max(v),
-            ),
-        )
-    };
-    let (x0, x1) = slab(ax, dx, hx);
-    let (z0, z1) = slab(az, dz, hz);
-    let s0 = x0.max(Vec4::ZERO).max(z0);
-    let s1 = x1.min(Vec4::ONE).min(z1);
-    let edge = s0.cmple(s1) & BVec4A::new(true, true, true, false);
-    let y0 = Vec4::select(s0.cmpeq(Vec4::ZERO), ay, ay + dy * s0);
-    let y1 = Vec4::select(s1.cmpeq(Vec4::ONE), by, ay + dy * s1);
-    (
-        Vec4::select(edge, y0.max(y1), Vec4::NEG_INFINITY),
-        Vec4::select(edge, y0.min(y1), Vec4::INFINITY),
-    )
+    Edges::new(t).clipped_heights(hx, hz)
 }
 
 /// The triangle clipped to the footprint's four side planes (`lo`, `hi`: its bounds).
