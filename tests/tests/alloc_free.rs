@@ -1,25 +1,38 @@
-//! `FootIk::update` allocates nothing per frame, lift-offs and landings included: proven with a
-//! counting global allocator over a whole walk across a box and bumps.
+//! `FootIk::update` allocates nothing per frame, lift-offs and landings included, nor does a crowd
+//! frame through `CrowdUpdate` after its first: proven with a counting global allocator over
+//! whole walks across a box and bumps.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+use predict_core::predict::{ClipTimes, CrowdUpdate, FootIk, FrameInput, LegPose};
 use predict_eval::gait;
 use predict_eval::scenes;
 use predict_eval::sim::Character;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (the tests run side by side on threads of their own).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn count() {
+    // `try_with`: a thread being torn down has no counter left; its allocations are not ours.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 // SAFETY: defers to the system allocator; only counts calls.
 #[allow(unsafe_code)]
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -28,7 +41,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -64,7 +77,7 @@ fn foot_ik_update_never_allocates() {
         })
         .collect();
     let mut lifts = 0;
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = allocations();
     for (k, (root, times, legs)) in frames.iter().enumerate() {
         let input = FrameInput {
             dt: if k == 0 { 0.0 } else { 1.0 / 60.0 },
@@ -82,7 +95,7 @@ fn foot_ik_update_never_allocates() {
         let out = ik.update(&input, &terrain, &config).unwrap();
         lifts += (0..2).filter(|&f| out.lifted_off(f)).count();
     }
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = allocations();
     assert!(lifts >= 10, "the walk should lift feet: {lifts}");
     assert!(ik.prediction_queries() > 10);
     assert_eq!(
@@ -90,5 +103,72 @@ fn foot_ik_update_never_allocates() {
         0,
         "FootIk::update allocated {} times over 600 frames",
         after - before
+    );
+}
+
+#[test]
+fn a_crowd_frame_allocates_only_the_first_time() {
+    let c = Character::generated();
+    let terrain = scenes::mixed().terrain().unwrap();
+    let config = PredictConfig::default();
+    let clips = [&c.walk];
+    let n = 8;
+    // Every frame's inputs made first, so only the crowd's updates run while counting.
+    type Walker = (Vec3, [f32; 1], [LegPose; 2]);
+    let frames: Vec<Vec<Walker>> = (0..400)
+        .map(|k| {
+            (0..n)
+                .map(|i| {
+                    let t = k as f32 / 60.0;
+                    let times = [(t + 0.13 * i as f32) % c.walk.length()];
+                    let legs = [0, 1].map(|s| {
+                        gait::leg_pose(
+                            &c.rig,
+                            s,
+                            c.walk.ankle_root_space(s, times[0]),
+                            c.walk.toe_root_space(s, times[0]),
+                        )
+                    });
+                    (Vec3::new(-0.8 + 0.2 * i as f32, 0.0, 1.4 * t), times, legs)
+                })
+                .collect()
+        })
+        .collect();
+    let mut solvers: Vec<FootIk> = (0..n).map(|_| FootIk::new(2)).collect();
+    let mut frame = CrowdUpdate::new();
+    let mut counts = Vec::new();
+    for (k, inputs) in frames.iter().enumerate() {
+        let before = allocations();
+        frame
+            .update(
+                &mut solvers,
+                |i| {
+                    let (root, times, legs) = &inputs[i];
+                    FrameInput {
+                        dt: if k == 0 { 0.0 } else { 1.0 / 60.0 },
+                        root_position: *root,
+                        root_rotation: Quat::IDENTITY,
+                        root_velocity: Vec3::Z * 1.4,
+                        yaw_rate: 0.0,
+                        clips: &clips,
+                        weights: &[1.0],
+                        times: ClipTimes::PerClip(times),
+                        legs,
+                        run_weight: 0.0,
+                        moving: true,
+                    }
+                },
+                &terrain,
+                &config,
+            )
+            .unwrap();
+        counts.push(allocations() - before);
+    }
+    assert!(solvers.iter().all(|ik| ik.prediction_queries() > 10));
+    assert!(counts[0] > 0, "the first frame makes the hints' room");
+    assert_eq!(
+        counts[1..].iter().sum::<usize>(),
+        0,
+        "a crowd frame allocated after the first: {counts:?}"
     );
 }

@@ -315,6 +315,27 @@ impl PhaseCurves {
         })
     }
 
+    /// Whether `foot` lifts off in the clip-time span `(t0, t0 + dt]`, across the loop seam for
+    /// a looping clip (`dt` under the clip's length): a lift-off due within the next frame.
+    #[inline]
+    pub(crate) fn lifts_within(&self, foot: usize, t0: f32, dt: f32) -> bool {
+        let Some(swings) = self.feet.get(foot) else {
+            return false;
+        };
+        let t0 = if self.looping && !(0.0..self.length).contains(&t0) {
+            wrap(t0, self.length)
+        } else {
+            t0
+        };
+        swings.iter().any(|s| {
+            let mut d = s.lift_off - t0;
+            if self.looping && d <= 0.0 {
+                d += self.length;
+            }
+            d > 0.0 && d <= dt
+        })
+    }
+
     /// Seconds until `foot` lands at clip time `time` (the seed's `UptoDown` value): the swing
     /// duration at lift-off, falling linearly to 0 at landing, and 0 through the stance.
     ///

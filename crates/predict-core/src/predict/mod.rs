@@ -17,6 +17,7 @@
 //!
 //! Between lift-offs a frame costs no terrain query at all while prediction is fully applied.
 
+mod crowd;
 pub mod hull;
 pub mod landing;
 mod solver;
@@ -25,7 +26,10 @@ pub mod transitions;
 
 use core::fmt;
 
-pub use solver::{ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
+pub use crowd::{CrowdError, CrowdUpdate, STATE_AHEAD, TERRAIN_AHEAD};
+pub use solver::{
+    ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, SolveError, TerrainBox,
+};
 
 /// Why a prediction was not applied; the foot falls back to reactive IK smoothly.
 #[derive(Clone, Copy, Debug, PartialEq)]

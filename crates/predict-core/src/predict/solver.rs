@@ -48,6 +48,10 @@ pub enum ClipTimes<'a> {
     },
 }
 
+/// A box of world space, its lower and upper corners: where a lift-off will read the terrain
+/// ([`FootIk::update_hinted`]).
+pub type TerrainBox = (Vec3, Vec3);
+
 /// Everything the solver reads in one frame.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameInput<'a> {
@@ -493,6 +497,41 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<&FrameOutput, SolveError> {
+        self.solve::<T, false>(input, terrain, config)?;
+        Ok(&self.output)
+    }
+
+    /// As [`update`](Self::update), and where the next frame's update will read the terrain:
+    /// when a foot is due to lift off within the next frame (another `dt` of the blend's leading
+    /// clip; none on a first frame or with `dt` 0), a box around its path from the planted
+    /// ankle to about where it lands (one stride on at the root's velocity; the foot box's half
+    /// width and 4 cm about it, the landing sweep's reach above and below). A crowd hands it to
+    /// [`Terrain::prefetch_step`](crate::terrain::Terrain::prefetch_step) a few characters
+    /// before that update ([`CrowdUpdate`](crate::predict::CrowdUpdate) does), so that the
+    /// lift-off finds its terrain in cache. A hint only: turning, a blend or a changing `dt` can
+    /// move the lift-off out of it, which costs nothing but the wasted loads. The same frame as
+    /// `update` otherwise (the same output, bit for bit).
+    ///
+    /// # Errors
+    /// As [`update`](Self::update).
+    pub fn update_hinted<T: Terrain + ?Sized>(
+        &mut self,
+        input: &FrameInput<'_>,
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<(&FrameOutput, Option<TerrainBox>), SolveError> {
+        let hint = self.solve::<T, true>(input, terrain, config)?;
+        Ok((&self.output, hint))
+    }
+
+    /// The frame of [`update`](Self::update); with `HINT`, the hint of
+    /// [`update_hinted`](Self::update_hinted) too.
+    fn solve<T: Terrain + ?Sized, const HINT: bool>(
+        &mut self,
+        input: &FrameInput<'_>,
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<Option<TerrainBox>, SolveError> {
         self.warm();
         config.validate()?;
         validate_input(input)?;
@@ -605,6 +644,11 @@ impl FootIk {
             self.output.in_swing[f] = swinging;
             self.output.swing_progress[f] = foot.progress;
         }
+        let hint = if HINT {
+            self.next_lift_region(input, &group, &times, &raw, config)
+        } else {
+            None
+        };
 
         // Predictive targets.
         let mut predictive = IkTargets::new(n);
@@ -763,7 +807,45 @@ impl FootIk {
         out.predict_alpha = alphas;
         out.pelvis_alpha = pelvis_alpha;
         out.reactive_ran = need_reactive;
-        Ok(&self.output)
+        Ok(hint)
+    }
+
+    /// [`update_hinted`](Self::update_hinted)'s box: the union over the planted feet that the
+    /// leading clip swings another `dt` on.
+    fn next_lift_region(
+        &self,
+        input: &FrameInput<'_>,
+        group: &SyncGroup,
+        times: &PerClip,
+        raw: &[Vec3; MAX_FEET],
+        config: &PredictConfig,
+    ) -> Option<TerrainBox> {
+        if input.dt <= 0.0 {
+            return None;
+        }
+        let leader = group.leader();
+        let phases = &input.clips.get(leader)?.phases;
+        let velocity = Vec3::new(input.root_velocity.x, 0.0, input.root_velocity.z);
+        let half = config.foot_box_trace_half_size;
+        // The foot box's half width and a few centimetres about the path (wider loads more
+        // than the lift-off reads: in the crowd benchmark 0.24 m gained a third of what 0.1 m
+        // does), and the landing sweep's reach above and below.
+        let r = half.z + 0.04;
+        let grow = Vec3::new(r, config.vertical_trace_height + 0.3, r);
+        let mut region: Option<TerrainBox> = None;
+        for (f, foot) in self.feet[..self.count].iter().enumerate() {
+            if foot.in_swing || !phases.lifts_within(f, times[leader], input.dt) {
+                continue;
+            }
+            // In a steady gait a foot lands one stride on from where it lifted: the root's
+            // travel over the cycle, shared among the foot's swings.
+            let swings = phases.swings(f).len().max(1) as f32;
+            let start = raw[f];
+            let end = start + velocity * (phases.length() / swings);
+            let (lo, hi) = (start.min(end) - grow, start.max(end) + grow);
+            region = Some(region.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+        }
+        region
     }
 
     /// First frame: every planted foot finds its ground; feet already in a swing stay on the

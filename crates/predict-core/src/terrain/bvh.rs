@@ -757,6 +757,63 @@ impl Terrain for TriangleTerrain {
         Ok(())
     }
 
+    /// A level of the tree a step: the nodes the last step asked for are read (their children
+    /// quads, or a leaf's triangle indices), and what of them meets the box is asked for in turn
+    /// (the children's quads, a leaf's indices, then its corners through its first and last
+    /// triangles, as the queries' own touches do), with prefetch instructions that do not wait.
+    fn prefetch_step(&self, region: &mut super::RegionPrefetch) -> bool {
+        const LEAF: u32 = 1 << 31;
+        let v = &self.mesh.vertices;
+        let corners = |t: [u32; 3]| {
+            for i in t {
+                crate::cache::prefetch(&v[i as usize]);
+            }
+        };
+        // Asks for what visiting node `c` (`node`) reads; its frontier entry.
+        let ask = |c: u32, node: &Node| {
+            if node.count > 0 {
+                let r = self.leaf(node);
+                crate::cache::prefetch(&self.mesh.triangles[r.start]);
+                crate::cache::prefetch(&self.mesh.triangles[r.end - 1]);
+                c | LEAF
+            } else {
+                crate::cache::prefetch(&self.nodes[node.first as usize]);
+                c
+            }
+        };
+        if !region.started {
+            region.started = true;
+            region.len = 0;
+            if let Some(root) = self.nodes.first().map(|q| &q.0[0])
+                && region.meets(root.min, root.max)
+            {
+                region.frontier[0] = ask(0, root);
+                region.len = 1;
+            }
+            return region.len > 0;
+        }
+        let mut next = [0u32; super::PREFETCH_FRONTIER];
+        let mut len = 0;
+        for &e in &region.frontier[..region.len] {
+            let node = self.node(e & !LEAF);
+            if e & LEAF != 0 {
+                let t = &self.mesh.triangles[self.leaf(node)];
+                corners(t[0]);
+                corners(t[t.len() - 1]);
+                continue;
+            }
+            for (c, child) in self.children(node) {
+                if len < next.len() && region.meets(child.min, child.max) {
+                    next[len] = ask(c, child);
+                    len += 1;
+                }
+            }
+        }
+        region.frontier = next;
+        region.len = len;
+        len > 0
+    }
+
     fn profile_times(
         &self,
         query: &ProfileQuery,

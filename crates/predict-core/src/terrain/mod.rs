@@ -59,6 +59,7 @@ mod gltf_load;
 mod mesh;
 mod narrow;
 mod patch;
+mod prefetch;
 mod query;
 
 use core::fmt;
@@ -70,6 +71,7 @@ pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
 pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
 pub use patch::{PATCH_TRIANGLES, TrianglePatch};
+pub use prefetch::{PREFETCH_FRONTIER, RegionPrefetch};
 pub use query::{
     BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, RayHit,
     SweepHit,
@@ -140,6 +142,14 @@ pub trait Terrain {
     fn gather(&self, min: Vec3, max: Vec3, patch: &mut TrianglePatch) -> bool {
         let _ = (min, max);
         patch.abandon();
+        false
+    }
+
+    /// One step of loading `region` into cache ([`RegionPrefetch`]): `true` while steps are
+    /// left. It must change no value and no query's answer; the default loads nothing and ends
+    /// the walk.
+    fn prefetch_step(&self, region: &mut RegionPrefetch) -> bool {
+        region.finish();
         false
     }
 
