@@ -11,7 +11,7 @@ use glam::Vec3;
 use predict_core::clip::Clip;
 use predict_core::config::PredictConfig;
 use predict_core::phase::MAX_FEET;
-use predict_core::predict::{FootDebug, FootIk, FrameInput, LegPose};
+use predict_core::predict::{CrowdUpdate, FootDebug, FootIk, FrameInput, LegPose};
 use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
 use predict_core::terrain::TriangleTerrain;
 
@@ -270,12 +270,40 @@ fn benches(c: &mut Criterion) {
     };
     // Every walker's `FootIk::update` for one frame, as the `predict/*` rows time it: the
     // frame's inputs (each walker's pose sampled from the clip, its root on the ground) are made
-    // before the timed loop, as an engine's animation makes them. The loop hints the solver
-    // three walkers on into the cache (`FootIk::prefetch`), as its docs advise for a crowd;
-    // `10k_60hz_no_prefetch` is the same without the hint, each update waiting on its solver's
+    // before the timed loop, as an engine's animation makes them. `10k_60hz` runs the frame
+    // through `CrowdUpdate`, the crate's crowd loop: each solver's state hinted into cache three
+    // walkers ahead, and the terrain of each lift-off hinted the frame before loaded from twelve
+    // walkers ahead (since the fourteenth session). `10k_60hz_state_prefetch` is the loop the
+    // row timed before, each solver hinted three walkers on (`FootIk::prefetch`) and no terrain;
+    // `10k_60hz_no_prefetch` the same without the hint, each update waiting on its solver's
     // lines.
     let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(crowd.len());
-    for (name, ahead) in [("10k_60hz", Some(3)), ("10k_60hz_no_prefetch", None)] {
+    let mut frame = CrowdUpdate::new();
+    let mut solvers: Vec<FootIk> = crowd.iter().map(|w| w.ik.clone()).collect();
+    g.bench_function("10k_60hz", |b| {
+        b.iter_custom(|iters| {
+            let mut took = core::time::Duration::ZERO;
+            for _ in 0..iters {
+                next(&mut t);
+                inputs.clear();
+                inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
+                let start = std::time::Instant::now();
+                frame
+                    .update(&mut solvers, |i| inputs[i].input(), &big, &config)
+                    .unwrap();
+                took += start.elapsed();
+            }
+            took
+        })
+    });
+    for (w, s) in crowd.iter_mut().zip(&solvers) {
+        w.ik = s.clone();
+    }
+    drop(solvers);
+    for (name, ahead) in [
+        ("10k_60hz_state_prefetch", Some(3)),
+        ("10k_60hz_no_prefetch", None),
+    ] {
         g.bench_function(name, |b| {
             b.iter_custom(|iters| {
                 let mut took = core::time::Duration::ZERO;
@@ -306,7 +334,8 @@ fn benches(c: &mut Criterion) {
     let traces: u64 = crowd.iter().map(|w| w.ik.reactive_traces()).sum();
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
     crowd_prefetch(&mut crowd, &clip, &big, &config, t, dt);
-    crowd_split(&mut crowd, &clip, &big, &config, t + 100.0 * dt, dt);
+    crowd_terrain_hint(&mut crowd, &clip, &big, &config, t + 100.0 * dt, dt);
+    crowd_split(&mut crowd, &clip, &big, &config, t + 250.0 * dt, dt);
 }
 
 /// Every walker's update for one frame, in turn, from its sampled input; with `ahead`, the solver
@@ -366,6 +395,65 @@ fn crowd_prefetch(
     let (a, b) = (median(&mut with), median(&mut without));
     eprintln!(
         "crowd: frames with the solvers hinted three ahead {a:.2} ms, without {b:.2} ms (medians of 50 alternating frames each, the updates alone): {:.3}",
+        a / b
+    );
+}
+
+/// What `CrowdUpdate`'s terrain loading gives a crowd (printed, not a criterion figure): 50
+/// rounds of three more frames, a `CrowdUpdate` frame untimed (so the next has the last frame's
+/// hints), a `CrowdUpdate` frame timed, and a frame of the loop with the solvers alone hinted
+/// three ahead (`10k_60hz_state_prefetch`'s) timed; the updates alone.
+fn crowd_terrain_hint(
+    crowd: &mut [Walker],
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    mut t: f32,
+    dt: f32,
+) {
+    use std::time::Instant;
+    let mut solvers: Vec<FootIk> = crowd.iter().map(|w| w.ik.clone()).collect();
+    let mut frame = CrowdUpdate::new();
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for _ in 0..50 {
+        for timed in [false, true, true] {
+            t += dt;
+            let inputs: Vec<Sampled<'_>> =
+                crowd.iter().map(|w| Sampled::new(w, clip, t, dt)).collect();
+            let start = Instant::now();
+            if with.len() == without.len() {
+                frame
+                    .update(&mut solvers, |i| inputs[i].input(), terrain, config)
+                    .unwrap();
+            } else {
+                for i in 0..solvers.len() {
+                    if let Some(next) = solvers.get(i + 3) {
+                        next.prefetch();
+                    }
+                    black_box(
+                        solvers[i]
+                            .update(&inputs[i].input(), terrain, config)
+                            .unwrap(),
+                    );
+                }
+            }
+            let took = start.elapsed().as_secs_f64() * 1e3;
+            if !timed {
+                continue;
+            }
+            if with.len() == without.len() {
+                with.push(took);
+            } else {
+                without.push(took);
+            }
+        }
+    }
+    for (w, s) in crowd.iter_mut().zip(solvers) {
+        w.ik = s;
+    }
+    let (a, b) = (median(&mut with), median(&mut without));
+    eprintln!(
+        "crowd: CrowdUpdate frames (terrain loaded ahead) {a:.2} ms, the solvers alone hinted {b:.2} ms (medians of 50 rounds each, the updates alone): {:.3}",
         a / b
     );
 }
