@@ -23,9 +23,9 @@ pub const TERRAIN_AHEAD: usize = 16;
 const IN_FLIGHT: usize = 8;
 
 /// A frame of every solver of a crowd, in one loop that loads ahead what the updates will read:
-/// each solver's state [`STATE_AHEAD`] solvers before it, and the terrain of each lift-off
-/// the frame before hinted ([`FootIk::update_hinted`]) from [`TERRAIN_AHEAD`] solvers before
-/// it, a level of the terrain's tree a solver ([`Terrain::prefetch_step`]). The updates are
+/// each solver's state [`STATE_AHEAD`] solvers before it, and for each lift-off the frame before
+/// hinted ([`FootIk::update_hinted`]) its debug record and its terrain from [`TERRAIN_AHEAD`]
+/// solvers before it, the terrain a level of its tree a solver ([`Terrain::prefetch_step`]). The updates are
 /// exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their memory arrives
 /// sooner. Keep the solvers in the same order from frame to frame: the hints are by position.
 ///
@@ -111,6 +111,7 @@ impl CrowdUpdate {
             if let Some(&Some((min, max))) = self.hints.get(i + TERRAIN_AHEAD)
                 && self.loading_len < IN_FLIGHT
             {
+                solvers[i + TERRAIN_AHEAD].prefetch_debug();
                 let region = &mut self.loading[self.loading_len];
                 *region = RegionPrefetch::new(min, max);
                 if terrain.prefetch_step(region) {

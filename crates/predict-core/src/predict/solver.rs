@@ -425,6 +425,13 @@ impl FootIk {
         crate::cache::prefetch(self);
     }
 
+    /// Hints the debug record into cache (what a lift-off writes), as
+    /// [`prefetch`](Self::prefetch) does the state.
+    #[inline]
+    pub(crate) fn prefetch_debug(&self) {
+        crate::cache::prefetch(&*self.debug);
+    }
+
     /// Terrain queries made by the predictor so far (sweeps and profiles; reactive traces are
     /// counted by [`reactive_traces`](Self::reactive_traces)).
     #[must_use]
