@@ -278,3 +278,32 @@ fn a_failed_update_is_reported_and_the_others_still_run() {
         assert_eq!(ik.prediction_queries() > 0, i != 2 && i != 4, "solver {i}");
     }
 }
+
+#[test]
+fn a_bad_configuration_fails_every_update_and_changes_none() {
+    let c = Character::generated();
+    let terrain = scenes::flat().terrain().unwrap();
+    let config = PredictConfig {
+        vertical_trace_height: -1.0,
+        ..PredictConfig::default()
+    };
+    let clips = [&c.walk];
+    let crowd = walkers(4);
+    let mut solvers: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2)).collect();
+    let frames: Vec<Frame> = crowd.iter().map(|w| Frame::new(&c, w, 0)).collect();
+    let err = CrowdUpdate::new()
+        .update(&mut solvers, |i| frames[i].input(&clips), &terrain, &config)
+        .unwrap_err();
+    // What each solver's own update says.
+    let own = FootIk::new(2)
+        .update(&frames[0].input(&clips), &terrain, &config)
+        .unwrap_err();
+    assert_eq!((err.index, err.error, err.failed), (0, own, 4));
+    assert!(solvers.iter().all(|ik| ik.prediction_queries() == 0));
+    // An empty crowd has nothing to fail.
+    assert!(
+        CrowdUpdate::new()
+            .update(&mut [], |i| frames[i].input(&clips), &terrain, &config)
+            .is_ok()
+    );
+}

@@ -78,7 +78,8 @@ impl CrowdUpdate {
 
     /// Updates `solvers[i]` with `input(i)`, in order, for every `i`. A solver whose update
     /// fails keeps its state (as [`FootIk::update`]'s does) and the others are still updated;
-    /// the first failure is returned.
+    /// the first failure is returned. The configuration is checked once: an invalid one fails
+    /// every update (none runs).
     ///
     /// # Errors
     /// [`CrowdError`]: the first solver whose update failed, its error, and how many failed.
@@ -89,6 +90,16 @@ impl CrowdUpdate {
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<(), CrowdError> {
+        // One configuration for all, checked once: each update would refuse a bad one alike.
+        if !solvers.is_empty()
+            && let Err(e) = config.validate()
+        {
+            return Err(CrowdError {
+                index: 0,
+                error: e.into(),
+                failed: solvers.len(),
+            });
+        }
         if self.hints.len() != solvers.len() {
             self.hints.clear();
             self.hints.resize(solvers.len(), None);
@@ -118,8 +129,8 @@ impl CrowdUpdate {
                     self.loading_len += 1;
                 }
             }
-            match solvers[i].update_hinted(&input(i), terrain, config) {
-                Ok((_, hint)) => self.hints[i] = hint,
+            match solvers[i].update_hinted_checked(&input(i), terrain, config) {
+                Ok(hint) => self.hints[i] = hint,
                 Err(e) => {
                     self.hints[i] = None;
                     failed += 1;

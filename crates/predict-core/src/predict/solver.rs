@@ -504,7 +504,7 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<&FrameOutput, SolveError> {
-        self.solve::<T, false>(input, terrain, config)?;
+        self.solve::<T, false, false>(input, terrain, config)?;
         Ok(&self.output)
     }
 
@@ -527,20 +527,33 @@ impl FootIk {
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<(&FrameOutput, Option<TerrainBox>), SolveError> {
-        let hint = self.solve::<T, true>(input, terrain, config)?;
+        let hint = self.solve::<T, true, false>(input, terrain, config)?;
         Ok((&self.output, hint))
     }
 
+    /// [`update_hinted`](Self::update_hinted) with `config` already validated (a crowd's one
+    /// configuration, checked once a frame).
+    pub(crate) fn update_hinted_checked<T: Terrain + ?Sized>(
+        &mut self,
+        input: &FrameInput<'_>,
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<Option<TerrainBox>, SolveError> {
+        self.solve::<T, true, true>(input, terrain, config)
+    }
+
     /// The frame of [`update`](Self::update); with `HINT`, the hint of
-    /// [`update_hinted`](Self::update_hinted) too.
-    fn solve<T: Terrain + ?Sized, const HINT: bool>(
+    /// [`update_hinted`](Self::update_hinted) too; with `CHECKED`, `config` known valid.
+    fn solve<T: Terrain + ?Sized, const HINT: bool, const CHECKED: bool>(
         &mut self,
         input: &FrameInput<'_>,
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<Option<TerrainBox>, SolveError> {
         self.warm();
-        config.validate()?;
+        if !CHECKED {
+            config.validate()?;
+        }
         validate_input(input)?;
         let n = self.count;
         if input.legs.len() != n {
