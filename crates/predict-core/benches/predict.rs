@@ -24,14 +24,20 @@ use workload::{
     CYCLE, SPEED, crowd_walker, frame_input, height, heightfield, pose, stairs, stairs_height, walk,
 };
 
-/// One character walking along +Z from `start`, `offset` seconds into its cycle, its root on
+/// Where a character walks: along +Z from `start`, `offset` seconds into its cycle, its root on
 /// `ground`.
-#[derive(Clone)]
-struct Walker {
-    ik: FootIk,
+#[derive(Clone, Copy)]
+struct Path {
     start: Vec3,
     offset: f32,
     ground: fn(f32, f32) -> f32,
+}
+
+/// One character: its solver and its path.
+#[derive(Clone)]
+struct Walker {
+    ik: FootIk,
+    path: Path,
 }
 
 /// Steps a walker to time `t` (seconds since its start), one 60 Hz frame.
@@ -43,7 +49,7 @@ fn step(
     t: f32,
     dt: f32,
 ) {
-    let input = Sampled::new(w, clip, t, dt);
+    let input = Sampled::new(&w.path, clip, t, dt);
     black_box(w.ik.update(&input.input(), terrain, config).unwrap());
 }
 
@@ -58,8 +64,8 @@ struct Sampled<'a> {
 }
 
 impl<'a> Sampled<'a> {
-    /// `w`'s input at time `t` (what [`step`] gives its solver).
-    fn new(w: &Walker, clip: &'a Clip, t: f32, dt: f32) -> Self {
+    /// The input at time `t` on path `w` (what [`step`] gives a walker's solver).
+    fn new(w: &Path, clip: &'a Clip, t: f32, dt: f32) -> Self {
         let clip_t = (t + w.offset) % CYCLE;
         let mut root = w.start + Vec3::Z * (SPEED * t);
         root.y = (w.ground)(root.x, root.z);
@@ -89,9 +95,11 @@ fn before_lift(
 ) -> (Walker, f32) {
     let mut w = Walker {
         ik: FootIk::new(2),
-        start,
-        offset: 0.0,
-        ground,
+        path: Path {
+            start,
+            offset: 0.0,
+            ground,
+        },
     };
     let lift_frame = (CYCLE / dt).ceil() as usize;
     for k in 0..lift_frame {
@@ -155,8 +163,8 @@ fn benches(c: &mut Criterion) {
     // (Until the fourteenth session the routine took the clone by value and returned it, so
     // each timed lift-off also moved the 3 KB solver in and out of the routine.)
     let mut g = c.benchmark_group("predict");
-    let lift = Sampled::new(&w, &clip, t_lift, dt);
-    let lift_stairs = Sampled::new(&on_stairs, &clip, t_stairs, dt);
+    let lift = Sampled::new(&w.path, &clip, t_lift, dt);
+    let lift_stairs = Sampled::new(&on_stairs.path, &clip, t_stairs, dt);
     for (before, input, terrain) in [
         (&w.ik, &lift, &terrain),
         (&on_stairs.ik, &lift_stairs, &stair_terrain),
@@ -212,7 +220,7 @@ fn benches(c: &mut Criterion) {
     };
     let t_mid = t_lift + 0.2;
     step(&mut mid, &clip, &terrain, &config, t_mid, dt);
-    let frame = Sampled::new(&mid, &clip, t_mid, dt);
+    let frame = Sampled::new(&mid.path, &clip, t_mid, dt);
     g.bench_function("frame", |b| {
         b.iter(|| {
             mid.ik
@@ -242,22 +250,25 @@ fn benches(c: &mut Criterion) {
     });
     g.finish();
 
-    // 10,000 walkers spread over a 1M-triangle terrain (72 m square), phases staggered.
+    // 10,000 walkers spread over a 1M-triangle terrain (72 m square), phases staggered, their
+    // solvers in one `Vec<FootIk>` (as an engine would keep them, and as `CrowdUpdate` takes
+    // them) that every crowd row steps.
     let big = heightfield(725);
-    let mut crowd: Vec<Walker> = (0..10_000)
+    let paths: Vec<Path> = (0..10_000)
         .map(|i| {
             let (start, offset) = crowd_walker(i);
-            Walker {
-                ik: FootIk::new(2),
+            Path {
                 start,
                 offset,
                 ground: height,
             }
         })
         .collect();
+    let mut solvers: Vec<FootIk> = paths.iter().map(|_| FootIk::new(2)).collect();
     let mut t = 0.0f32;
-    for w in &mut crowd {
-        step(w, &clip, &big, &config, 0.0, 0.0);
+    for (ik, p) in solvers.iter_mut().zip(&paths) {
+        let input = Sampled::new(p, &clip, 0.0, 0.0);
+        ik.update(&input.input(), &big, &config).unwrap();
     }
     let mut g = c.benchmark_group("crowd");
     g.sample_size(10);
@@ -272,21 +283,20 @@ fn benches(c: &mut Criterion) {
     // frame's inputs (each walker's pose sampled from the clip, its root on the ground) are made
     // before the timed loop, as an engine's animation makes them. `10k_60hz` runs the frame
     // through `CrowdUpdate`, the crate's crowd loop: each solver's state hinted into cache three
-    // walkers ahead, and the terrain of each lift-off hinted the frame before loaded from twelve
-    // walkers ahead (since the fourteenth session). `10k_60hz_state_prefetch` is the loop the
-    // row timed before, each solver hinted three walkers on (`FootIk::prefetch`) and no terrain;
-    // `10k_60hz_no_prefetch` the same without the hint, each update waiting on its solver's
-    // lines.
-    let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(crowd.len());
+    // walkers ahead, and each lift-off hinted the frame before has its debug record and terrain
+    // loaded from sixteen walkers ahead (since the fourteenth session).
+    // `10k_60hz_state_prefetch` is the loop the row timed before, each solver hinted three
+    // walkers on (`FootIk::prefetch`) and no terrain; `10k_60hz_no_prefetch` the same without
+    // the hint, each update waiting on its solver's lines.
+    let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(paths.len());
     let mut frame = CrowdUpdate::new();
-    let mut solvers: Vec<FootIk> = crowd.iter().map(|w| w.ik.clone()).collect();
     g.bench_function("10k_60hz", |b| {
         b.iter_custom(|iters| {
             let mut took = core::time::Duration::ZERO;
             for _ in 0..iters {
                 next(&mut t);
                 inputs.clear();
-                inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
+                inputs.extend(paths.iter().map(|p| Sampled::new(p, &clip, t, dt)));
                 let start = std::time::Instant::now();
                 frame
                     .update(&mut solvers, |i| inputs[i].input(), &big, &config)
@@ -296,10 +306,6 @@ fn benches(c: &mut Criterion) {
             took
         })
     });
-    for (w, s) in crowd.iter_mut().zip(&solvers) {
-        w.ik = s.clone();
-    }
-    drop(solvers);
     for (name, ahead) in [
         ("10k_60hz_state_prefetch", Some(3)),
         ("10k_60hz_no_prefetch", None),
@@ -310,9 +316,9 @@ fn benches(c: &mut Criterion) {
                 for _ in 0..iters {
                     next(&mut t);
                     inputs.clear();
-                    inputs.extend(crowd.iter().map(|w| Sampled::new(w, &clip, t, dt)));
+                    inputs.extend(paths.iter().map(|p| Sampled::new(p, &clip, t, dt)));
                     let start = std::time::Instant::now();
-                    update_crowd(&mut crowd, &inputs, &big, &config, ahead);
+                    update_crowd(&mut solvers, &inputs, &big, &config, ahead);
                     took += start.elapsed();
                 }
                 took
@@ -324,36 +330,52 @@ fn benches(c: &mut Criterion) {
     g.bench_function("10k_60hz_sampling_too", |b| {
         b.iter(|| {
             next(&mut t);
-            for w in &mut crowd {
-                step(w, &clip, &big, &config, t, dt);
+            for (ik, p) in solvers.iter_mut().zip(&paths) {
+                let input = Sampled::new(p, &clip, t, dt);
+                black_box(ik.update(&input.input(), &big, &config).unwrap());
             }
         })
     });
     g.finish();
-    let queries: u64 = crowd.iter().map(|w| w.ik.prediction_queries()).sum();
-    let traces: u64 = crowd.iter().map(|w| w.ik.reactive_traces()).sum();
+    let queries: u64 = solvers.iter().map(FootIk::prediction_queries).sum();
+    let traces: u64 = solvers.iter().map(FootIk::reactive_traces).sum();
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
-    crowd_prefetch(&mut crowd, &clip, &big, &config, t, dt);
-    crowd_terrain_hint(&mut crowd, &clip, &big, &config, t + 100.0 * dt, dt);
-    crowd_split(&mut crowd, &clip, &big, &config, t + 250.0 * dt, dt);
+    crowd_prefetch(&mut solvers, &paths, &clip, &big, &config, t, dt);
+    crowd_terrain_hint(
+        &mut solvers,
+        &paths,
+        &clip,
+        &big,
+        &config,
+        t + 100.0 * dt,
+        dt,
+    );
+    crowd_split(
+        &mut solvers,
+        &paths,
+        &clip,
+        &big,
+        &config,
+        t + 250.0 * dt,
+        dt,
+    );
 }
 
 /// Every walker's update for one frame, in turn, from its sampled input; with `ahead`, the solver
 /// that many walkers on is first hinted into the cache.
 fn update_crowd(
-    crowd: &mut [Walker],
+    solvers: &mut [FootIk],
     inputs: &[Sampled<'_>],
     terrain: &TriangleTerrain,
     config: &PredictConfig,
     ahead: Option<usize>,
 ) {
-    for i in 0..crowd.len() {
-        if let Some(next) = ahead.and_then(|a| crowd.get(i + a)) {
-            next.ik.prefetch();
+    for i in 0..solvers.len() {
+        if let Some(next) = ahead.and_then(|a| solvers.get(i + a)) {
+            next.prefetch();
         }
         black_box(
-            crowd[i]
-                .ik
+            solvers[i]
                 .update(&inputs[i].input(), terrain, config)
                 .unwrap(),
         );
@@ -370,7 +392,8 @@ fn median(v: &mut [f64]) -> f64 {
 /// solvers hinted three ahead in every other frame, so that the host's drift touches both kinds
 /// alike (separate benchmark runs move by more than the difference); medians of each kind.
 fn crowd_prefetch(
-    crowd: &mut [Walker],
+    solvers: &mut [FootIk],
+    paths: &[Path],
     clip: &Clip,
     terrain: &TriangleTerrain,
     config: &PredictConfig,
@@ -381,10 +404,10 @@ fn crowd_prefetch(
     let (mut with, mut without) = (Vec::new(), Vec::new());
     for frame in 0..100 {
         t += dt;
-        let inputs: Vec<Sampled<'_>> = crowd.iter().map(|w| Sampled::new(w, clip, t, dt)).collect();
+        let inputs: Vec<Sampled<'_>> = paths.iter().map(|p| Sampled::new(p, clip, t, dt)).collect();
         let hint = frame % 2 == 0;
         let start = Instant::now();
-        update_crowd(crowd, &inputs, terrain, config, hint.then_some(3));
+        update_crowd(solvers, &inputs, terrain, config, hint.then_some(3));
         let took = start.elapsed().as_secs_f64() * 1e3;
         if hint {
             with.push(took)
@@ -404,7 +427,8 @@ fn crowd_prefetch(
 /// hints), a `CrowdUpdate` frame timed, and a frame of the loop with the solvers alone hinted
 /// three ahead (`10k_60hz_state_prefetch`'s) timed; the updates alone.
 fn crowd_terrain_hint(
-    crowd: &mut [Walker],
+    solvers: &mut [FootIk],
+    paths: &[Path],
     clip: &Clip,
     terrain: &TriangleTerrain,
     config: &PredictConfig,
@@ -412,18 +436,17 @@ fn crowd_terrain_hint(
     dt: f32,
 ) {
     use std::time::Instant;
-    let mut solvers: Vec<FootIk> = crowd.iter().map(|w| w.ik.clone()).collect();
     let mut frame = CrowdUpdate::new();
     let (mut with, mut without) = (Vec::new(), Vec::new());
     for _ in 0..50 {
         for timed in [false, true, true] {
             t += dt;
             let inputs: Vec<Sampled<'_>> =
-                crowd.iter().map(|w| Sampled::new(w, clip, t, dt)).collect();
+                paths.iter().map(|p| Sampled::new(p, clip, t, dt)).collect();
             let start = Instant::now();
             if with.len() == without.len() {
                 frame
-                    .update(&mut solvers, |i| inputs[i].input(), terrain, config)
+                    .update(solvers, |i| inputs[i].input(), terrain, config)
                     .unwrap();
             } else {
                 for i in 0..solvers.len() {
@@ -448,9 +471,6 @@ fn crowd_terrain_hint(
             }
         }
     }
-    for (w, s) in crowd.iter_mut().zip(solvers) {
-        w.ik = s;
-    }
     let (a, b) = (median(&mut with), median(&mut without));
     eprintln!(
         "crowd: CrowdUpdate frames (terrain loaded ahead) {a:.2} ms, the solvers alone hinted {b:.2} ms (medians of 50 rounds each, the updates alone): {:.3}",
@@ -460,11 +480,12 @@ fn crowd_terrain_hint(
 
 /// Where a crowd frame's time goes (printed, not a criterion figure): 60 more frames with each
 /// walker's update timed on its own (its input sampled before the timer starts, and the solver
-/// three on hinted into the cache, as in `crowd/10k_60hz`), split into
+/// three on hinted into the cache, as in `crowd/10k_60hz_state_prefetch`), split into
 /// walkers with a lift-off that frame and the rest; then the next frame's lift-offs replayed one
 /// walker at a time with everything in cache.
 fn crowd_split(
-    crowd: &mut [Walker],
+    solvers: &mut [FootIk],
+    paths: &[Path],
     clip: &Clip,
     terrain: &TriangleTerrain,
     config: &PredictConfig,
@@ -476,19 +497,19 @@ fn crowd_split(
     let (mut lift, mut rest) = (Vec::new(), Vec::new());
     for _ in 0..FRAMES {
         t += dt;
-        for i in 0..crowd.len() {
-            // The update alone, as `crowd/10k_60hz` times it (its solver hinted into the cache
-            // three walkers before).
-            if let Some(ahead) = crowd.get(i + 3) {
-                ahead.ik.prefetch();
+        for i in 0..solvers.len() {
+            // The update alone, as `crowd/10k_60hz_state_prefetch` times it (its solver hinted
+            // into the cache three walkers before).
+            if let Some(ahead) = solvers.get(i + 3) {
+                ahead.prefetch();
             }
-            let w = &mut crowd[i];
-            let before = w.ik.prediction_queries();
-            let input = Sampled::new(w, clip, t, dt);
+            let ik = &mut solvers[i];
+            let before = ik.prediction_queries();
+            let input = Sampled::new(&paths[i], clip, t, dt);
             let start = Instant::now();
-            black_box(w.ik.update(&input.input(), terrain, config).unwrap());
+            black_box(ik.update(&input.input(), terrain, config).unwrap());
             let took = start.elapsed().as_secs_f64() * 1e6;
-            if w.ik.prediction_queries() > before {
+            if ik.prediction_queries() > before {
                 lift.push(took);
             } else {
                 rest.push(took);
@@ -510,19 +531,19 @@ fn crowd_split(
     t += dt;
     let mut hot = Vec::new();
     let mut lifting = Vec::new();
-    for w in crowd.iter() {
-        let mut probe = w.clone();
-        step(&mut probe, clip, terrain, config, t, dt);
-        if probe.ik.prediction_queries() == w.ik.prediction_queries() {
+    for (ik, p) in solvers.iter().zip(paths) {
+        let input = Sampled::new(p, clip, t, dt);
+        let mut probe = ik.clone();
+        probe.update(&input.input(), terrain, config).unwrap();
+        if probe.prediction_queries() == ik.prediction_queries() {
             continue;
         }
-        lifting.push(w.clone());
-        let input = Sampled::new(w, clip, t, dt);
+        lifting.push((ik.clone(), *p));
         let mut best = f64::MAX;
         for _ in 0..20 {
-            let mut x = w.clone();
+            let mut x = ik.clone();
             let start = Instant::now();
-            black_box(x.ik.update(&input.input(), terrain, config).unwrap());
+            black_box(x.update(&input.input(), terrain, config).unwrap());
             best = best.min(start.elapsed().as_secs_f64() * 1e6);
         }
         hot.push(best);
@@ -539,11 +560,11 @@ fn crowd_split(
         let mut clones = lifting.clone();
         let inputs: Vec<Sampled<'_>> = clones
             .iter()
-            .map(|w| Sampled::new(w, clip, t, dt))
+            .map(|(_, p)| Sampled::new(p, clip, t, dt))
             .collect();
         let start = Instant::now();
-        for (w, input) in clones.iter_mut().zip(&inputs) {
-            black_box(w.ik.update(&input.input(), terrain, config).unwrap());
+        for ((ik, _), input) in clones.iter_mut().zip(&inputs) {
+            black_box(ik.update(&input.input(), terrain, config).unwrap());
         }
         passes.push(start.elapsed().as_secs_f64() * 1e6 / clones.len().max(1) as f64);
     }
