@@ -10,6 +10,7 @@ use predict_core::terrain::{BruteForceTerrain, RegionPrefetch, Terrain, Triangle
 use predict_eval::gait;
 use predict_eval::scenes;
 use predict_eval::sim::Character;
+use predict_tests::strategies::heightfield;
 
 /// One walker's frame `k` at 60 Hz: a straight walk along +Z from `(x, 0, z0)`, `offset`
 /// seconds into its cycle.
@@ -197,27 +198,13 @@ fn no_hint_on_a_first_frame_or_while_standing() {
     );
 }
 
-/// A grid terrain of `n × n` quads over `[0, n]²`.
+/// A grid terrain of `n × n` one-metre quads, heights 0–0.4 m.
 fn grid(n: usize) -> TriangleTerrain {
-    let mut v = Vec::new();
-    for i in 0..=n {
-        for j in 0..=n {
-            v.push(Vec3::new(
-                i as f32,
-                ((i * 7 + j * 3) % 5) as f32 * 0.1,
-                j as f32,
-            ));
-        }
-    }
-    let id = |i: usize, j: usize| (i * (n + 1) + j) as u32;
-    let mut t = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            t.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
-            t.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
-        }
-    }
-    TriangleTerrain::new(v, t).unwrap()
+    let heights: Vec<f32> = (0..=n)
+        .flat_map(|i| (0..=n).map(move |j| ((i * 7 + j * 3) % 5) as f32 * 0.1))
+        .collect();
+    let m = heightfield(n + 1, n + 1, 1.0, &heights);
+    TriangleTerrain::new(m.vertices, m.triangles).unwrap()
 }
 
 #[test]

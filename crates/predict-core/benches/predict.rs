@@ -290,25 +290,16 @@ fn benches(c: &mut Criterion) {
     // the hint, each update waiting on its solver's lines.
     let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(paths.len());
     let mut frame = CrowdUpdate::new();
-    g.bench_function("10k_60hz", |b| {
-        b.iter_custom(|iters| {
-            let mut took = core::time::Duration::ZERO;
-            for _ in 0..iters {
-                next(&mut t);
-                inputs.clear();
-                inputs.extend(paths.iter().map(|p| Sampled::new(p, &clip, t, dt)));
-                let start = std::time::Instant::now();
-                frame
-                    .update(&mut solvers, |i| inputs[i].input(), &big, &config)
-                    .unwrap();
-                took += start.elapsed();
-            }
-            took
-        })
-    });
-    for (name, ahead) in [
-        ("10k_60hz_state_prefetch", Some(3)),
-        ("10k_60hz_no_prefetch", None),
+    /// Which loop a crowd row times.
+    #[derive(Clone, Copy)]
+    enum Frame {
+        Crowd,
+        Plain(Option<usize>),
+    }
+    for (name, run) in [
+        ("10k_60hz", Frame::Crowd),
+        ("10k_60hz_state_prefetch", Frame::Plain(Some(3))),
+        ("10k_60hz_no_prefetch", Frame::Plain(None)),
     ] {
         g.bench_function(name, |b| {
             b.iter_custom(|iters| {
@@ -318,7 +309,14 @@ fn benches(c: &mut Criterion) {
                     inputs.clear();
                     inputs.extend(paths.iter().map(|p| Sampled::new(p, &clip, t, dt)));
                     let start = std::time::Instant::now();
-                    update_crowd(&mut solvers, &inputs, &big, &config, ahead);
+                    match run {
+                        Frame::Crowd => frame
+                            .update(&mut solvers, |i| inputs[i].input(), &big, &config)
+                            .unwrap(),
+                        Frame::Plain(ahead) => {
+                            update_crowd(&mut solvers, &inputs, &big, &config, ahead);
+                        }
+                    }
                     took += start.elapsed();
                 }
                 took
