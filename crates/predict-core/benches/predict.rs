@@ -447,16 +447,7 @@ fn crowd_terrain_hint(
                     .update(solvers, |i| inputs[i].input(), terrain, config)
                     .unwrap();
             } else {
-                for i in 0..solvers.len() {
-                    if let Some(next) = solvers.get(i + 3) {
-                        next.prefetch();
-                    }
-                    black_box(
-                        solvers[i]
-                            .update(&inputs[i].input(), terrain, config)
-                            .unwrap(),
-                    );
-                }
+                update_crowd(solvers, &inputs, terrain, config, Some(3));
             }
             let took = start.elapsed().as_secs_f64() * 1e3;
             if !timed {
