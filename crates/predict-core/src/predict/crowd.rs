@@ -25,9 +25,10 @@ const IN_FLIGHT: usize = 8;
 /// A frame of every solver of a crowd, in one loop that loads ahead what the updates will read:
 /// each solver's state [`STATE_AHEAD`] solvers before it, and for each lift-off the frame before
 /// hinted ([`FootIk::update_hinted`]) its debug record and its terrain from [`TERRAIN_AHEAD`]
-/// solvers before it, the terrain a level of its tree a solver ([`Terrain::prefetch_step`]). The updates are
-/// exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their memory arrives
-/// sooner. Keep the solvers in the same order from frame to frame: the hints are by position.
+/// solvers before it, the terrain a level of its tree a solver ([`Terrain::prefetch_step`]).
+/// The updates are exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their
+/// memory arrives sooner. Keep the solvers in the same order from frame to frame: the hints are
+/// by position.
 ///
 /// It keeps one hint per solver; after the first frame (or a change in the crowd's size) a
 /// frame allocates nothing.

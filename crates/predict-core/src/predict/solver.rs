@@ -848,8 +848,8 @@ impl FootIk {
         let velocity = Vec3::new(input.root_velocity.x, 0.0, input.root_velocity.z);
         let half = config.foot_box_trace_half_size;
         // The foot box's half width and a few centimetres about the path (wider loads more
-        // than the lift-off reads: in the crowd benchmark 0.24 m gained a third of what 0.1 m
-        // does), and the landing sweep's reach above and below.
+        // than the lift-off reads: in the crowd benchmark 0.24 m gained less than half of what
+        // 0.1 m does), and the landing sweep's reach above and below.
         let r = half.z + 0.04;
         let grow = Vec3::new(r, config.vertical_trace_height + 0.3, r);
         let mut region: Option<TerrainBox> = None;
