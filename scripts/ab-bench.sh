@@ -7,7 +7,7 @@
 #
 #   bash scripts/ab-bench.sh REV [MODE ROUNDS]...
 #
-# MODE is crowd, crowdstep, seq, lift, cold, flat, stairs or frame (see scripts/ab/main.rs); by default
+# MODE is crowd, crowdstep, flock (CrowdUpdate's frame), seq, lift, cold, flat, stairs or frame (see scripts/ab/main.rs); by default
 # "crowd 150 crowdstep 150 seq 80 lift 150". Work goes to ${AB_DIR:-/tmp/predict-ab}.
 set -euo pipefail
 cd "$(dirname "$0")/.."

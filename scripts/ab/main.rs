@@ -9,6 +9,8 @@
 //!   every walker's input sampled before the timed loop (the updates alone);
 //! - `crowdstep`: the same with each walker's input sampled right before its update, as
 //!   `crowd/10k_60hz` does;
+//! - `flock`: the same walkers' solvers in one `Vec<FootIk>`, a `CrowdUpdate` frame a round
+//!   (what `crowd/10k_60hz` times since the fourteenth session);
 //! - `seq`: the lift-offs of the crowd's next frame, each on a clone, one after another (warm
 //!   caches, but branches no predictor has learnt);
 //! - `lift`, `flat`, `stairs`: `predict/lift_event`, `predict/lift_event_without_transitions`
@@ -168,6 +170,52 @@ macro_rules! harness {
                         }
                     }
                     out
+                }
+            }
+
+            /// The crowd's walkers in one `Vec<FootIk>`, stepped by `CrowdUpdate` (what
+            /// `crowd/10k_60hz` times).
+            pub struct Flock {
+                crowd: Crowd,
+                solvers: Vec<FootIk>,
+                frame: $c::predict::CrowdUpdate,
+            }
+
+            impl Flock {
+                pub fn new(n: usize) -> Self {
+                    let crowd = Crowd::new(n);
+                    let solvers = crowd.walkers.iter().map(|w| w.ik.clone()).collect();
+                    Self {
+                        crowd,
+                        solvers,
+                        frame: $c::predict::CrowdUpdate::new(),
+                    }
+                }
+
+                /// One `CrowdUpdate` frame, inputs sampled first; seconds of the frame alone.
+                pub fn frame(&mut self) -> f64 {
+                    let c = &mut self.crowd;
+                    c.advance();
+                    c.sample();
+                    let q: u64 = self.solvers.iter().map(FootIk::prediction_queries).sum();
+                    let clips = [&c.clip];
+                    let times: Vec<[f32; 1]> = c.inputs.iter().map(|s| [s.0]).collect();
+                    let start = std::time::Instant::now();
+                    self.frame
+                        .update(
+                            &mut self.solvers,
+                            |k| input(&clips, &times[k], &c.inputs[k].1, c.inputs[k].2, DT),
+                            &c.terrain,
+                            &c.config,
+                        )
+                        .unwrap();
+                    let took = start.elapsed().as_secs_f64();
+                    c.queries = self.solvers.iter().map(FootIk::prediction_queries).sum::<u64>() - q;
+                    took
+                }
+
+                pub fn queries(&self) -> u64 {
+                    self.crowd.queries
                 }
             }
 
@@ -383,6 +431,15 @@ fn main() {
             };
             ("ms a frame", 1e3, alternate(rounds, frame_a, frame_b, check))
         }
+        "flock" => {
+            let a = std::cell::RefCell::new(slot_a::Flock::new(10_000));
+            let b = std::cell::RefCell::new(slot_b::Flock::new(10_000));
+            let check = || {
+                assert_eq!(a.borrow().queries(), b.borrow().queries(), "both must do the same work")
+            };
+            let r = alternate(rounds, || a.borrow_mut().frame(), || b.borrow_mut().frame(), check);
+            ("ms a frame", 1e3, r)
+        }
         "seq" => {
             let (mut a, mut b) = (slot_a::Sequence::new(), slot_b::Sequence::new());
             assert_eq!(a.len(), b.len(), "both must replay the same lift-offs");
@@ -414,7 +471,7 @@ fn main() {
             ("ns a frame", 1e9, r)
         }
         other => {
-            eprintln!("unknown mode {other:?}: crowd, crowdstep, seq, lift, cold, flat, stairs or frame");
+            eprintln!("unknown mode {other:?}: crowd, crowdstep, flock, seq, lift, cold, flat, stairs or frame");
             std::process::exit(2);
         }
     };
