@@ -763,21 +763,27 @@ impl Terrain for TriangleTerrain {
     /// triangles, as the queries' own touches do), with prefetch instructions that do not wait.
     fn prefetch_step(&self, region: &mut super::RegionPrefetch) -> bool {
         const LEAF: u32 = 1 << 31;
-        let v = &self.mesh.vertices;
+        // Hints by address: an index past the end would only hint a line no one reads (the
+        // tree's indices are in range), and a bounds check on each costs more than the hint.
+        let (vertices, triangles, quads) = (
+            self.mesh.vertices.as_ptr(),
+            self.mesh.triangles.as_ptr(),
+            self.nodes.as_ptr(),
+        );
         let corners = |t: [u32; 3]| {
             for i in t {
-                crate::cache::prefetch(&v[i as usize]);
+                crate::cache::prefetch_ptr(vertices.wrapping_add(i as usize));
             }
         };
         // Asks for what visiting node `c` (`node`) reads; its frontier entry.
         let ask = |c: u32, node: &Node| {
             if node.count > 0 {
-                let r = self.leaf(node);
-                crate::cache::prefetch(&self.mesh.triangles[r.start]);
-                crate::cache::prefetch(&self.mesh.triangles[r.end - 1]);
+                let first = node.first as usize;
+                crate::cache::prefetch_ptr(triangles.wrapping_add(first));
+                crate::cache::prefetch_ptr(triangles.wrapping_add(first + node.count as usize - 1));
                 c | LEAF
             } else {
-                crate::cache::prefetch(&self.nodes[node.first as usize]);
+                crate::cache::prefetch_ptr(quads.wrapping_add(node.first as usize));
                 c
             }
         };
@@ -802,9 +808,11 @@ impl Terrain for TriangleTerrain {
                 corners(t[t.len() - 1]);
                 continue;
             }
-            for (c, child) in self.children(node) {
+            // All four slots: an unused one has empty bounds, which meet no box.
+            let base = node.first << 2;
+            for (k, child) in self.nodes[node.first as usize].0.iter().enumerate() {
                 if len < next.len() && region.meets(child.min, child.max) {
-                    next[len] = ask(c, child);
+                    next[len] = ask(base + k as u32, child);
                     len += 1;
                 }
             }

@@ -1,6 +1,6 @@
 //! Bringing a box of terrain into cache ahead of the queries that will read it.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 /// Most tree nodes a [`RegionPrefetch`] holds at one level; a wider level loads its first this
 /// many and leaves the rest to the queries.
@@ -88,6 +88,9 @@ impl RegionPrefetch {
     /// Whether bounds `lo..=hi` meet the box.
     #[inline]
     pub(crate) fn meets(&self, lo: Vec3, hi: Vec3) -> bool {
-        lo.cmple(self.max).all() && hi.cmpge(self.min).all()
+        // In SIMD lanes: two compares and one mask test, where three scalar pairs branch.
+        (Vec3A::from(lo).cmple(Vec3A::from(self.max))
+            & Vec3A::from(hi).cmpge(Vec3A::from(self.min)))
+        .all()
     }
 }
