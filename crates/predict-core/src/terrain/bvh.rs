@@ -953,6 +953,8 @@ impl TriangleTerrain {
             (lmin.x - half.x - 1e-4, lmax.x + half.x + 1e-4),
             (lmin.z - half.z - 1e-4, lmax.z + half.z + 1e-4),
         );
+        // The footprint's half extents along x and z, in lanes (the uphill corner's clamp).
+        let foot = Vec4::new(half.x, half.z, 0.0, 0.0);
         let mut best: [Option<Pending>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
         // Lowest height any box can still improve on; nodes wholly below it are skipped.
         // (All the slots four at a time: cheaper than a loop over the boxes, and it runs
@@ -1034,6 +1036,9 @@ impl TriangleTerrain {
                     let nrm = super::narrow::face_normal(&local);
                     let slope = (nrm.y.abs() > 1e-3 * (nrm.x.abs() + nrm.z.abs()))
                         .then(|| (-nrm.x / nrm.y, -nrm.z / nrm.y));
+                    let uphill = slope.map_or(glam::BVec4A::FALSE, |(gx, gz)| {
+                        Vec4::new(gx, gz, 0.0, 0.0).cmpgt(Vec4::ZERO)
+                    });
                     // The boxes from ceil(i0) to floor(i1), both non-negative here (no libm
                     // call for either).
                     let first = i0 as i32;
@@ -1069,16 +1074,16 @@ impl TriangleTerrain {
                         // box's reach (its best hit's, or the line the boxes stop at) it cannot
                         // raise the box.
                         if let Some((gx, gz)) = slope {
-                            let x = if gx > 0.0 {
-                                min(bhi.x, half.x)
-                            } else {
-                                max(blo.x, -half.x)
-                            };
-                            let z = if gz > 0.0 {
-                                min(bhi.z, half.z)
-                            } else {
-                                max(blo.z, -half.z)
-                            };
+                            // The uphill side of each axis picked in SIMD lanes, not by
+                            // branches: the slope's sign is the triangle's, which a crowd's
+                            // lift-off has no history to guess at its first box. (The lanes'
+                            // min and max pick as `min` and `max` do, ties and all.)
+                            let near = Vec4::select(
+                                uphill,
+                                Vec4::new(bhi.x, bhi.z, 0.0, 0.0).min(foot),
+                                Vec4::new(blo.x, blo.z, 0.0, 0.0).max(-foot),
+                            );
+                            let (x, z) = (near.x, near.y);
                             let cap = t[0].y + gx * (x - t[0].x) + gz * (z - t[0].z);
                             let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
                             if cap + slack <= -half.y - limits[b] {
