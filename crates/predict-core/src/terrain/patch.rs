@@ -183,13 +183,15 @@ impl TrianglePatch {
             let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
             for r in 0..k {
                 let o = origins[r];
-                // Off the triangle's bounds (a hair of slack: the exact test decides).
-                if o.x < lo.x - grow
-                    || o.x > hi.x + grow
-                    || o.z < lo.z - grow
-                    || o.z > hi.z + grow
-                    || o.y + grow < lo.y
-                    || o.y - limits[r] - grow > hi.y
+                // Off the triangle's bounds (a hair of slack: the exact test decides). The
+                // tests combined without branching: one branch, taken for most pairs, where
+                // each test's own would be a guess (a crowd's lift-off has no history of them).
+                if (o.x < lo.x - grow)
+                    | (o.x > hi.x + grow)
+                    | (o.z < lo.z - grow)
+                    | (o.z > hi.z + grow)
+                    | (o.y + grow < lo.y)
+                    | (o.y - limits[r] - grow > hi.y)
                 {
                     continue;
                 }
