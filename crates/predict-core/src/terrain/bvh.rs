@@ -2,7 +2,7 @@
 
 use alloc::vec::Vec;
 
-use glam::{Vec3, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::query::{BoxSweep, HitStatus, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
@@ -557,7 +557,9 @@ impl Terrain for TriangleTerrain {
         }
         let grow = Vec3::splat(1e-4);
         let (lo, hi) = (min - grow, max + grow);
-        let meets = |a: Vec3, b: Vec3| a.cmple(hi).all() && b.cmpge(lo).all();
+        // In SIMD lanes: one mask test, where three pairs of compares would each branch.
+        let (lo, hi) = (Vec3A::from(lo), Vec3A::from(hi));
+        let meets = |a: Vec3, b: Vec3| (Vec3A::from(a).cmple(hi) & Vec3A::from(b).cmpge(lo)).all();
         let mut stack: Stack<u32> = Stack::new();
         if meets(self.node(0).min, self.node(0).max) {
             stack.push(0);
