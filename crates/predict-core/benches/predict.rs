@@ -13,7 +13,7 @@ use predict_core::config::PredictConfig;
 use predict_core::phase::MAX_FEET;
 use predict_core::predict::{CrowdUpdate, FootDebug, FootIk, FrameInput, LegPose};
 use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
-use predict_core::terrain::TriangleTerrain;
+use predict_core::terrain::{MAX_PROFILE_SAMPLES, RegionPrefetch, Terrain, TriangleTerrain};
 
 /// The walk, its terrain, leg poses and inputs, shared with `sweep.rs` and `scripts/ab/main.rs`.
 mod workload {
@@ -357,6 +357,15 @@ fn benches(c: &mut Criterion) {
         t + 250.0 * dt,
         dt,
     );
+    crowd_seen_once(
+        &mut solvers,
+        &paths,
+        &clip,
+        &big,
+        &config,
+        t + 320.0 * dt,
+        dt,
+    );
 }
 
 /// Every walker's update for one frame, in turn, from its sampled input; with `ahead`, the solver
@@ -561,6 +570,86 @@ fn crowd_split(
         "crowd: the same {} lift-offs one after another: {:.1} us each (median of 10 passes)",
         lifting.len(),
         median(&mut passes)
+    );
+}
+
+/// What a crowd's lift-off pays for branches no predictor has learnt (printed, not a criterion
+/// figure): the next frame's lift-offs, each on a clone, with the caches emptied (256 MB
+/// written) before each pass and the lift-off's hinted terrain walked into cache
+/// (`Terrain::prefetch_step` to the end) just before it, then timed: as they are; after the
+/// same profile query ran once on a twin terrain (the same tree in other memory, so that only
+/// the branches' history is shared); after the whole lift-off ran once on the twin.
+fn crowd_seen_once(
+    solvers: &mut [FootIk],
+    paths: &[Path],
+    clip: &Clip,
+    terrain: &TriangleTerrain,
+    config: &PredictConfig,
+    t: f32,
+    dt: f32,
+) {
+    use std::time::Instant;
+    let twin = heightfield(725);
+    // One frame's hints, then the next frame's lift-offs: the solver before it, its hint and
+    // the profile query it ran.
+    let mut hints = Vec::with_capacity(solvers.len());
+    for (ik, p) in solvers.iter_mut().zip(paths) {
+        let input = Sampled::new(p, clip, t, dt);
+        hints.push(ik.update_hinted(&input.input(), terrain, config).unwrap().1);
+    }
+    let mut lifts = Vec::new();
+    for ((ik, p), hint) in solvers.iter().zip(paths).zip(&hints) {
+        let input = Sampled::new(p, clip, t + dt, dt);
+        let mut probe = ik.clone();
+        probe.update(&input.input(), terrain, config).unwrap();
+        let lifted =
+            (0..probe.foot_count()).find(|&f| probe.debug()[f].lifts > ik.debug()[f].lifts);
+        if let (Some(f), Some(region)) = (lifted, hint)
+            && let Some(query) = probe.debug()[f].profile.query
+        {
+            lifts.push((ik.clone(), *p, *region, query));
+        }
+    }
+    let mut junk = vec![0u8; 256 << 20];
+    let mut times: [Vec<f64>; 3] = Default::default();
+    for round in 0..30 {
+        let variant = round % 3;
+        for b in junk.iter_mut().step_by(64) {
+            *b = b.wrapping_add(1);
+        }
+        for (ik, p, (min, max), query) in &lifts {
+            let input = Sampled::new(p, clip, t + dt, dt);
+            let mut x = ik.clone();
+            let mut region = RegionPrefetch::new(*min, *max);
+            while terrain.prefetch_step(&mut region) {}
+            match variant {
+                1 => {
+                    let mut out = [None; MAX_PROFILE_SAMPLES];
+                    twin.profile_times(query, &mut out[..query.count]).unwrap();
+                    black_box(&out);
+                }
+                2 => {
+                    let mut y = ik.clone();
+                    black_box(y.update(&input.input(), &twin, config).unwrap());
+                }
+                _ => {}
+            }
+            // Time for the walk's last loads to arrive.
+            let wait = Instant::now();
+            while wait.elapsed().as_nanos() < 1500 {}
+            let start = Instant::now();
+            black_box(x.update(&input.input(), terrain, config).unwrap());
+            times[variant].push(start.elapsed().as_secs_f64() * 1e6);
+        }
+    }
+    black_box(&junk);
+    let [walked, profile_seen, seen] = &mut times;
+    eprintln!(
+        "crowd: the next frame's {} lift-offs, each with its hinted terrain walked into cache: {:.1} us each; after its profile query ran once on a twin terrain: {:.1} us; after the whole lift-off did: {:.1} us (medians over 10 passes)",
+        lifts.len(),
+        median(walked),
+        median(profile_seen),
+        median(seen)
     );
 }
 
