@@ -29,6 +29,10 @@ pub(crate) struct Node {
 #[repr(C, align(64))]
 pub(crate) struct Quad([Node; 4]);
 
+/// Slots of a profile's per-box arrays: its boxes, and room for the last block of four lanes
+/// to read past them.
+const LANES: usize = MAX_PROFILE_SAMPLES + 3;
+
 /// `count` of a quad's unused slot.
 const EMPTY: u32 = u32::MAX;
 
@@ -913,7 +917,11 @@ impl TriangleTerrain {
         // floor below.
         let mut bottoms = [f32::INFINITY; MAX_PROFILE_SAMPLES];
         // How far each box may still fall: its reach, then its best hit's time.
-        let mut limits = [0.0; MAX_PROFILE_SAMPLES];
+        let mut limits = [0.0; LANES];
+        // The offsets by axis, and whether each box holds a hit (1) or not (0), for the pair
+        // tests' lanes; past the last box, padding the lanes read and mask off.
+        let (mut off_x, mut off_y, mut off_z) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let mut held = [0.0f32; LANES];
         let (mut lmin, mut lmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union in the box frame
         let (mut wmin, mut wmax) = (Vec3::INFINITY, Vec3::NEG_INFINITY); // union centres, world
         for i in 0..n {
@@ -922,6 +930,7 @@ impl TriangleTerrain {
             limits[i] = sweep.max_distance;
             let d = c - origin;
             offsets[i] = Vec3::new(d.dot(ax), d.y, d.dot(az));
+            (off_x[i], off_y[i], off_z[i]) = (offsets[i].x, offsets[i].y, offsets[i].z);
             bottoms[i] = c.y - half.y;
             lmin = lmin.min(offsets[i]);
             lmax = lmax.max(offsets[i]);
@@ -955,13 +964,11 @@ impl TriangleTerrain {
             (lmin.x - half.x - 1e-4, lmax.x + half.x + 1e-4),
             (lmin.z - half.z - 1e-4, lmax.z + half.z + 1e-4),
         );
-        // The footprint's half extents along x and z, in lanes (the uphill corner's clamp).
-        let foot = Vec4::new(half.x, half.z, 0.0, 0.0);
         let mut best: [Option<Pending>; MAX_PROFILE_SAMPLES] = [None; MAX_PROFILE_SAMPLES];
         // Lowest height any box can still improve on; nodes wholly below it are skipped.
         // (All the slots four at a time: cheaper than a loop over the boxes, and it runs
         // whenever a box that held the floor rises.)
-        let floor_of = |limits: &[f32; MAX_PROFILE_SAMPLES]| {
+        let floor_of = |limits: &[f32; LANES]| {
             let mut m = Vec4::INFINITY;
             for k in (0..MAX_PROFILE_SAMPLES).step_by(4) {
                 m = m.min(Vec4::from_slice(&bottoms[k..]) - Vec4::from_slice(&limits[k..]));
@@ -1038,9 +1045,6 @@ impl TriangleTerrain {
                     let nrm = super::narrow::face_normal(&local);
                     let slope = (nrm.y.abs() > 1e-3 * (nrm.x.abs() + nrm.z.abs()))
                         .then(|| (-nrm.x / nrm.y, -nrm.z / nrm.y));
-                    let uphill = slope.map_or(glam::BVec4A::FALSE, |(gx, gz)| {
-                        Vec4::new(gx, gz, 0.0, 0.0).cmpgt(Vec4::ZERO)
-                    });
                     // The boxes from ceil(i0) to floor(i1), both non-negative here (no libm
                     // call for either).
                     let first = i0 as i32;
@@ -1050,62 +1054,96 @@ impl TriangleTerrain {
                     let end = end.min(MAX_PROFILE_SAMPLES);
                     // Whether a box that held the floor rose above it.
                     let mut refloor = false;
-                    for b in first..end {
-                        // The narrow phase's own first rejects, on this box's footprint and
-                        // reach, before moving the triangle into its frame (conservative: the
-                        // narrow phase tests the same bounds exactly).
-                        let (blo, bhi) = (lo - offsets[b], hi - offsets[b]);
+                    // The pairs four boxes at a time: each box's first rejects (conservative:
+                    // the narrow phase tests the same bounds exactly) worked out in SIMD
+                    // lanes, then the narrow phase for the boxes left, in order. Which
+                    // pairs pass is data no branch predictor learns (a crowd's lift-off has no
+                    // history of it), so the tests set bits rather than each taking a branch.
+                    // Each lane is its own box, tested against its own best so far: the same
+                    // tests, in the same arithmetic, as one box at a time.
+                    let mut b0 = first;
+                    while b0 < end {
+                        let lane = |a: &[f32; LANES]| Vec4::from_slice(&a[b0..]);
+                        let (ox, oy, oz) = (lane(&off_x), lane(&off_y), lane(&off_z));
+                        let lim = lane(&limits);
+                        let bhi_y = Vec4::splat(hi.y) - oy;
+                        let (blo_x, bhi_x) = (Vec4::splat(lo.x) - ox, Vec4::splat(hi.x) - ox);
+                        let (blo_z, bhi_z) = (Vec4::splat(lo.z) - oz, Vec4::splat(hi.z) - oz);
                         // With a hit kept, only a higher contact (or an equal one of a lower
-                        // index) replaces it: a later triangle reaching no higher (a riser under
-                        // its tread) cannot. Compared as the narrow phase's time (bottom − top),
-                        // rounded as it rounds, so a tie is never taken for lower.
-                        let soonest = -half.y - bhi.y;
-                        if best[b].is_some_and(|o| {
-                            soonest > limits[b] || (soonest == limits[b] && tri as u32 > o.tri)
-                        }) || bhi.y < -half.y - limits[b] - 1e-4
-                            || blo.x > half.x + 1e-4
-                            || bhi.x < -half.x - 1e-4
-                            || blo.z > half.z + 1e-4
-                            || bhi.z < -half.z - 1e-4
-                        {
-                            continue;
-                        }
-                        let t = super::narrow::offset(&local, offsets[b]);
-                        // The plane at the footprint's uphill corner, within the triangle's
-                        // bounds: as high as the triangle can reach under this box. Below the
-                        // box's reach (its best hit's, or the line the boxes stop at) it cannot
-                        // raise the box.
-                        if let Some((gx, gz)) = slope {
-                            // The uphill side of each axis picked in SIMD lanes, not by
-                            // branches: the slope's sign is the triangle's, which a crowd's
-                            // lift-off has no history to guess at its first box. (The lanes'
-                            // min and max pick as `min` and `max` do, ties and all.)
-                            let near = Vec4::select(
-                                uphill,
-                                Vec4::new(bhi.x, bhi.z, 0.0, 0.0).min(foot),
-                                Vec4::new(blo.x, blo.z, 0.0, 0.0).max(-foot),
-                            );
-                            let (x, z) = (near.x, near.y);
-                            let cap = t[0].y + gx * (x - t[0].x) + gz * (z - t[0].z);
-                            let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
-                            if cap + slack <= -half.y - limits[b] {
-                                continue;
+                        // index) replaces it: a later triangle reaching no higher (a riser
+                        // under its tread) cannot. Compared as the narrow phase's time
+                        // (bottom − top), rounded as it rounds, so a tie is never taken for
+                        // lower. (A tie, rare, is settled by index lane by lane below.)
+                        let soonest = Vec4::splat(-half.y) - bhi_y;
+                        let kept = lane(&held).cmpgt(Vec4::ZERO);
+                        let mut reject = (kept & soonest.cmpgt(lim)).bitmask()
+                            | (bhi_y.cmplt(Vec4::splat(-half.y) - lim - Vec4::splat(1e-4))
+                                | blo_x.cmpgt(Vec4::splat(half.x + 1e-4))
+                                | bhi_x.cmplt(Vec4::splat(-half.x - 1e-4))
+                                | blo_z.cmpgt(Vec4::splat(half.z + 1e-4))
+                                | bhi_z.cmplt(Vec4::splat(-half.z - 1e-4)))
+                            .bitmask();
+                        let tie = (kept & soonest.cmpeq(lim)).bitmask() & !reject;
+                        if tie != 0 {
+                            for k in 0..4 {
+                                if tie & (1 << k) != 0
+                                    && best[b0 + k].is_some_and(|o| tri as u32 > o.tri)
+                                {
+                                    reject |= 1 << k;
+                                }
                             }
                         }
-                        if let Some((toi, inside)) =
-                            super::narrow::sweep_down_toi(&t, half, limits[b])
-                            && best[b].is_none_or(|old| {
-                                super::mesh::first((toi, tri as u32), (old.toi, old.tri))
-                            })
-                        {
-                            refloor |= bottoms[b] - limits[b] <= floor;
-                            limits[b] = toi;
-                            best[b] = Some(Pending {
-                                toi,
-                                inside,
-                                tri: tri as u32,
-                            });
+                        // The plane at the footprint's uphill corner, within the triangle's
+                        // bounds: as high as the triangle can reach under this box. Below the
+                        // box's reach (its best hit's, or the line the boxes stop at) it
+                        // cannot raise the box. The uphill side of each axis is picked in
+                        // lanes (their min and max pick as `min` and `max` do, ties and all).
+                        if let Some((gx, gz)) = slope {
+                            let (t0x, t0y, t0z) = (
+                                Vec4::splat(local[0].x) - ox,
+                                Vec4::splat(local[0].y) - oy,
+                                Vec4::splat(local[0].z) - oz,
+                            );
+                            let x = Vec4::select(
+                                Vec4::splat(gx).cmpgt(Vec4::ZERO),
+                                bhi_x.min(Vec4::splat(half.x)),
+                                blo_x.max(Vec4::splat(-half.x)),
+                            );
+                            let z = Vec4::select(
+                                Vec4::splat(gz).cmpgt(Vec4::ZERO),
+                                bhi_z.min(Vec4::splat(half.z)),
+                                blo_z.max(Vec4::splat(-half.z)),
+                            );
+                            let cap =
+                                t0y + Vec4::splat(gx) * (x - t0x) + Vec4::splat(gz) * (z - t0z);
+                            let slack = 1e-5 * (1.0 + gx.abs() + gz.abs());
+                            reject |= (cap + Vec4::splat(slack))
+                                .cmple(Vec4::splat(-half.y) - lim)
+                                .bitmask();
                         }
+                        // The boxes in range (`end` may fall inside this block).
+                        let mut pass = ((1u32 << (end - b0).min(4)) - 1) & !reject;
+                        while pass != 0 {
+                            let b = b0 + pass.trailing_zeros() as usize;
+                            pass &= pass - 1;
+                            let t = super::narrow::offset(&local, offsets[b]);
+                            if let Some((toi, inside)) =
+                                super::narrow::sweep_down_toi(&t, half, limits[b])
+                                && best[b].is_none_or(|old| {
+                                    super::mesh::first((toi, tri as u32), (old.toi, old.tri))
+                                })
+                            {
+                                refloor |= bottoms[b] - limits[b] <= floor;
+                                limits[b] = toi;
+                                held[b] = 1.0;
+                                best[b] = Some(Pending {
+                                    toi,
+                                    inside,
+                                    tri: tri as u32,
+                                });
+                            }
+                        }
+                        b0 += 4;
                     }
                     if refloor {
                         floor = floor_of(&limits);
