@@ -45,7 +45,6 @@ macro_rules! harness {
 
             const DT: f32 = 1.0 / 60.0;
 
-
             struct Walker {
                 ik: FootIk,
                 start: Vec3,
@@ -210,7 +209,12 @@ macro_rules! harness {
                         )
                         .unwrap();
                     let took = start.elapsed().as_secs_f64();
-                    c.queries = self.solvers.iter().map(FootIk::prediction_queries).sum::<u64>() - q;
+                    c.queries = self
+                        .solvers
+                        .iter()
+                        .map(FootIk::prediction_queries)
+                        .sum::<u64>()
+                        - q;
                     took
                 }
 
@@ -366,7 +370,11 @@ macro_rules! harness {
                     let start = std::time::Instant::now();
                     for _ in 0..2000 {
                         let i = input(&clips, &times, legs, *root, DT);
-                        black_box(l.before.update(black_box(&i), &l.terrain, &l.config).unwrap());
+                        black_box(
+                            l.before
+                                .update(black_box(&i), &l.terrain, &l.config)
+                                .unwrap(),
+                        );
                     }
                     start.elapsed().as_secs_f64() / 2000.0
                 }
@@ -427,17 +435,34 @@ fn main() {
                 if step { c.frame_sampling() } else { c.frame() }
             };
             let check = || {
-                assert_eq!(a.borrow().queries, b.borrow().queries, "both must do the same work")
+                assert_eq!(
+                    a.borrow().queries,
+                    b.borrow().queries,
+                    "both must do the same work"
+                )
             };
-            ("ms a frame", 1e3, alternate(rounds, frame_a, frame_b, check))
+            (
+                "ms a frame",
+                1e3,
+                alternate(rounds, frame_a, frame_b, check),
+            )
         }
         "flock" => {
             let a = std::cell::RefCell::new(slot_a::Flock::new(10_000));
             let b = std::cell::RefCell::new(slot_b::Flock::new(10_000));
             let check = || {
-                assert_eq!(a.borrow().queries(), b.borrow().queries(), "both must do the same work")
+                assert_eq!(
+                    a.borrow().queries(),
+                    b.borrow().queries(),
+                    "both must do the same work"
+                )
             };
-            let r = alternate(rounds, || a.borrow_mut().frame(), || b.borrow_mut().frame(), check);
+            let r = alternate(
+                rounds,
+                || a.borrow_mut().frame(),
+                || b.borrow_mut().frame(),
+                check,
+            );
             ("ms a frame", 1e3, r)
         }
         "seq" => {
@@ -471,7 +496,9 @@ fn main() {
             ("ns a frame", 1e9, r)
         }
         other => {
-            eprintln!("unknown mode {other:?}: crowd, crowdstep, flock, seq, lift, cold, flat, stairs or frame");
+            eprintln!(
+                "unknown mode {other:?}: crowd, crowdstep, flock, seq, lift, cold, flat, stairs or frame"
+            );
             std::process::exit(2);
         }
     };
