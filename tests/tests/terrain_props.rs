@@ -745,6 +745,42 @@ fn ties_on_level_ground_resolve_as_the_brute_force_does() {
         let mut batch = [None; 1];
         bvh.cast_rays_down(&[at], 1.0, &mut batch).unwrap();
         assert_eq!(batch[0], hit);
+        // A profile over level ground: every box's hit ties across many triangles, and each box
+        // keeps the lowest index of them (the profile's pair tests settle ties lane by lane).
+        // Within the grid's 2.4 m, boxes and all.
+        let count = 4 + k % 13;
+        let (u, w) = (
+            (k * 37 % 140) as f32 / 100.0 + 0.5,
+            (k * 53 % 140) as f32 / 100.0 + 0.5,
+        );
+        let query = ProfileQuery {
+            start: Vec3::new(u, 0.6, w),
+            end: Vec3::new(u + 0.3 * yaw.cos(), 0.6, w + 0.3 * yaw.sin()),
+            count,
+            half_extents: Vec3::new(0.06, 0.05, 0.13),
+            yaw,
+            max_distance: 1.0,
+            max_distance_last: 1.0 - 0.5 * (k % 2) as f32,
+        };
+        let (mut got, mut want) = ([None; 16], [None; 16]);
+        bvh.profile_times(&query, &mut got).unwrap();
+        brute.profile_times(&query, &mut want).unwrap();
+        assert_eq!(got, want, "{query:?}");
+        assert!(got[..count].iter().all(Option::is_some));
+        // The full hits name the same triangles at the same times (their contact points are
+        // worked out in different frames, so equal to rounding only).
+        let (mut full, mut full_brute) = ([None; 16], [None; 16]);
+        bvh.profile(&query, &mut full).unwrap();
+        brute.profile(&query, &mut full_brute).unwrap();
+        for ((a, b), t) in full.iter().zip(&full_brute).zip(&got) {
+            let key = |h: &Option<SweepHit>| h.map(|h| (h.triangle, h.time_of_impact));
+            assert_eq!(key(a), key(b), "{query:?}");
+            assert_eq!(
+                key(a),
+                t.map(|t| (t.triangle, t.time_of_impact)),
+                "{query:?}"
+            );
+        }
     }
 }
 
