@@ -338,34 +338,28 @@ fn benches(c: &mut Criterion) {
     let queries: u64 = solvers.iter().map(FootIk::prediction_queries).sum();
     let traces: u64 = solvers.iter().map(FootIk::reactive_traces).sum();
     eprintln!("crowd: {queries} prediction queries, {traces} reactive traces in total");
-    crowd_prefetch(&mut solvers, &paths, &clip, &big, &config, t, dt);
-    crowd_terrain_hint(
-        &mut solvers,
-        &paths,
-        &clip,
-        &big,
-        &config,
-        t + 100.0 * dt,
+    let crowd = CrowdRun {
+        paths: &paths,
+        clip: &clip,
+        terrain: &big,
+        config: &config,
         dt,
-    );
-    crowd_split(
-        &mut solvers,
-        &paths,
-        &clip,
-        &big,
-        &config,
-        t + 250.0 * dt,
-        dt,
-    );
-    crowd_seen_once(
-        &mut solvers,
-        &paths,
-        &clip,
-        &big,
-        &config,
-        t + 320.0 * dt,
-        dt,
-    );
+    };
+    crowd_prefetch(&mut solvers, &crowd, t);
+    crowd_terrain_hint(&mut solvers, &crowd, t + 100.0 * dt);
+    crowd_split(&mut solvers, &crowd, t + 250.0 * dt);
+    crowd_seen_once(&mut solvers, &crowd, t + 320.0 * dt);
+}
+
+/// What the crowd's printed comparisons share: the walkers' paths, the clip, the 1M-triangle
+/// terrain, the configuration and the frame's `dt`.
+#[derive(Clone, Copy)]
+struct CrowdRun<'a> {
+    paths: &'a [Path],
+    clip: &'a Clip,
+    terrain: &'a TriangleTerrain,
+    config: &'a PredictConfig,
+    dt: f32,
 }
 
 /// Every walker's update for one frame, in turn, from its sampled input; with `ahead`, the solver
@@ -398,15 +392,14 @@ fn median(v: &mut [f64]) -> f64 {
 /// What `FootIk::prefetch` gives a crowd (printed, not a criterion figure): 100 more frames, the
 /// solvers hinted three ahead in every other frame, so that the host's drift touches both kinds
 /// alike (separate benchmark runs move by more than the difference); medians of each kind.
-fn crowd_prefetch(
-    solvers: &mut [FootIk],
-    paths: &[Path],
-    clip: &Clip,
-    terrain: &TriangleTerrain,
-    config: &PredictConfig,
-    mut t: f32,
-    dt: f32,
-) {
+fn crowd_prefetch(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, mut t: f32) {
+    let CrowdRun {
+        paths,
+        clip,
+        terrain,
+        config,
+        dt,
+    } = *crowd;
     use std::time::Instant;
     let (mut with, mut without) = (Vec::new(), Vec::new());
     for frame in 0..100 {
@@ -433,15 +426,14 @@ fn crowd_prefetch(
 /// rounds of three more frames, a `CrowdUpdate` frame untimed (so the next has the last frame's
 /// hints), a `CrowdUpdate` frame timed, and a frame of the loop with the solvers alone hinted
 /// three ahead (`10k_60hz_state_prefetch`'s) timed; the updates alone.
-fn crowd_terrain_hint(
-    solvers: &mut [FootIk],
-    paths: &[Path],
-    clip: &Clip,
-    terrain: &TriangleTerrain,
-    config: &PredictConfig,
-    mut t: f32,
-    dt: f32,
-) {
+fn crowd_terrain_hint(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, mut t: f32) {
+    let CrowdRun {
+        paths,
+        clip,
+        terrain,
+        config,
+        dt,
+    } = *crowd;
     use std::time::Instant;
     let mut frame = CrowdUpdate::new();
     let (mut with, mut without) = (Vec::new(), Vec::new());
@@ -481,15 +473,14 @@ fn crowd_terrain_hint(
 /// three on hinted into the cache, as in `crowd/10k_60hz_state_prefetch`), split into
 /// walkers with a lift-off that frame and the rest; then the next frame's lift-offs replayed one
 /// walker at a time with everything in cache.
-fn crowd_split(
-    solvers: &mut [FootIk],
-    paths: &[Path],
-    clip: &Clip,
-    terrain: &TriangleTerrain,
-    config: &PredictConfig,
-    mut t: f32,
-    dt: f32,
-) {
+fn crowd_split(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, mut t: f32) {
+    let CrowdRun {
+        paths,
+        clip,
+        terrain,
+        config,
+        dt,
+    } = *crowd;
     use std::time::Instant;
     const FRAMES: usize = 60;
     let (mut lift, mut rest) = (Vec::new(), Vec::new());
@@ -579,15 +570,14 @@ fn crowd_split(
 /// (`Terrain::prefetch_step` to the end) just before it, then timed: as they are; after the
 /// same profile query ran once on a twin terrain (the same tree in other memory, so that only
 /// the branches' history is shared); after the whole lift-off ran once on the twin.
-fn crowd_seen_once(
-    solvers: &mut [FootIk],
-    paths: &[Path],
-    clip: &Clip,
-    terrain: &TriangleTerrain,
-    config: &PredictConfig,
-    t: f32,
-    dt: f32,
-) {
+fn crowd_seen_once(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, t: f32) {
+    let CrowdRun {
+        paths,
+        clip,
+        terrain,
+        config,
+        dt,
+    } = *crowd;
     use std::time::Instant;
     let twin = heightfield(725);
     // One frame's hints, then the next frame's lift-offs: the solver before it, its hint and
