@@ -76,9 +76,18 @@ pub(crate) fn acos_clamped(x: f32) -> f32 {
 }
 
 /// `x` wrapped into `[0, period)`. For valid results `period` must be positive and finite.
+///
+/// A time a period or less out (a clip time, or one clip time less another) takes no division:
+/// the per-frame phase lookups wrap several such times.
 #[inline]
 pub(crate) fn wrap(x: f32, period: f32) -> f32 {
-    let r = x - period * floor(x / period);
+    let r = if x >= 0.0 && x < period {
+        x
+    } else if x < 0.0 && x >= -period {
+        x + period
+    } else {
+        x - period * floor(x / period)
+    };
     // Rounding can give exactly `period` for tiny negative `x`.
     if r >= period || r < 0.0 { 0.0 } else { r }
 }
@@ -95,4 +104,38 @@ pub(crate) fn min(a: f32, b: f32) -> f32 {
 #[inline(always)]
 pub(crate) fn max(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The division the fast paths skip, for comparison.
+    fn wrap_by_floor(x: f32, period: f32) -> f32 {
+        let r = x - period * floor(x / period);
+        if r >= period || r < 0.0 { 0.0 } else { r }
+    }
+
+    #[test]
+    fn wrap_lands_in_the_period_and_matches_the_division() {
+        let period = 1.1f32;
+        let mut x = -3.5f32;
+        while x < 3.5 {
+            let r = wrap(x, period);
+            assert!((0.0..period).contains(&r), "wrap({x}) = {r}");
+            assert_eq!(r, wrap_by_floor(x, period), "wrap({x})");
+            x += 0.0137;
+        }
+        // The edges: a whole period back is 0, a period on wraps to 0, a tiny negative time
+        // whose sum rounds to the period gives 0.
+        assert_eq!(wrap(-period, period), 0.0);
+        assert_eq!(wrap(period, period), 0.0);
+        assert_eq!(wrap(0.0, period), 0.0);
+        assert_eq!(wrap(-1e-9, period), 0.0);
+        assert_eq!(wrap(-0.1, period), -0.1 + period);
+        assert_eq!(
+            wrap(2.0 * period + 0.25, period),
+            wrap_by_floor(2.0 * period + 0.25, period)
+        );
+    }
 }
