@@ -3,7 +3,7 @@
 use alloc::boxed::Box;
 use core::fmt;
 
-use glam::{Quat, Vec3};
+use glam::{Quat, Vec3, Vec4};
 
 use super::Rejection;
 use super::landing::{Landing, LandingQuery, LandingTrace, find_landing, foot_yaw};
@@ -1134,6 +1134,43 @@ fn predict_root(input: &FrameInput<'_>, r: f32) -> (Vec3, Quat) {
 }
 
 fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
+    if input_is_sound(input) {
+        return Ok(());
+    }
+    name_bad_input(input)
+}
+
+/// Whether every number of `input` is finite, `dt` is not negative and the rotation is not
+/// zero, in lanes and with one branch for all: the check every frame pays. A NaN or infinity
+/// anywhere makes its lane's sum NaN or infinite. A sum that overflows from finite numbers
+/// only sends the frame to [`name_bad_input`], which finds nothing wrong.
+#[inline]
+fn input_is_sound(input: &FrameInput<'_>) -> bool {
+    let mut sum = Vec4::from((input.root_position, input.dt))
+        + Vec4::from(input.root_rotation)
+        + Vec4::from((input.root_velocity, input.yaw_rate));
+    for leg in input.legs {
+        let (h, k, a, t) = (leg.hip, leg.knee, leg.ankle, leg.toe);
+        sum += Vec4::new(h.x, h.y, h.z, k.x)
+            + Vec4::new(k.y, k.z, a.x, a.y)
+            + Vec4::new(a.z, t.x, t.y, t.z);
+    }
+    let times: f32 = match input.times {
+        ClipTimes::PerClip(t) => t.iter().sum(),
+        ClipTimes::Blended {
+            current_anim_time,
+            up_to_down,
+        } => current_anim_time + up_to_down.iter().sum::<f32>(),
+    };
+    (sum + Vec4::new(input.run_weight, times, 0.0, 0.0)).is_finite()
+        && input.dt >= 0.0
+        && input.root_rotation.length_squared() >= 1e-12
+}
+
+/// The first field of `input` that [`input_is_sound`] refused, as the error naming it (`Ok`
+/// when its sums only overflowed).
+#[cold]
+fn name_bad_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
     if !(input.dt.is_finite() && input.dt >= 0.0) {
         return Err(SolveError::BadInput("dt"));
     }
@@ -1172,5 +1209,108 @@ fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
             Err(SolveError::BadInput("times"))
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input<'a>(legs: &'a [LegPose], times: ClipTimes<'a>) -> FrameInput<'a> {
+        FrameInput {
+            dt: 1.0 / 60.0,
+            root_position: Vec3::new(1.0, 2.0, 3.0),
+            root_rotation: Quat::from_rotation_y(0.3),
+            root_velocity: Vec3::Z,
+            yaw_rate: 0.1,
+            clips: &[],
+            weights: &[],
+            times,
+            legs,
+            run_weight: 0.0,
+            moving: true,
+        }
+    }
+
+    #[test]
+    fn each_bad_input_is_named_and_huge_finite_ones_pass() {
+        let leg = LegPose {
+            hip: Vec3::new(0.1, 0.9, 0.0),
+            knee: Vec3::new(0.1, 0.5, 0.05),
+            ankle: Vec3::new(0.1, 0.1, 0.0),
+            toe: Vec3::new(0.1, 0.0, 0.15),
+        };
+        let legs = [leg; 2];
+        let times = [0.25];
+        let good = input(&legs, ClipTimes::PerClip(&times));
+        assert_eq!(validate_input(&good), Ok(()));
+        let bad = |f: &dyn Fn(&mut FrameInput<'_>)| {
+            let mut i = good;
+            f(&mut i);
+            validate_input(&i)
+        };
+        let named = |name| Err(SolveError::BadInput(name));
+        assert_eq!(bad(&|i| i.dt = f32::NAN), named("dt"));
+        assert_eq!(bad(&|i| i.dt = -0.01), named("dt"));
+        assert_eq!(
+            bad(&|i| i.root_position.y = f32::INFINITY),
+            named("root_position")
+        );
+        assert_eq!(
+            bad(&|i| i.root_rotation.w = f32::NAN),
+            named("root_rotation")
+        );
+        assert_eq!(
+            bad(&|i| i.root_rotation = Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)),
+            named("root_rotation")
+        );
+        assert_eq!(
+            bad(&|i| i.root_velocity.z = f32::NEG_INFINITY),
+            named("root_velocity")
+        );
+        assert_eq!(bad(&|i| i.yaw_rate = f32::NAN), named("yaw_rate"));
+        assert_eq!(bad(&|i| i.run_weight = f32::INFINITY), named("run_weight"));
+        for part in 0..12 {
+            let mut l = legs;
+            let v = match part / 3 {
+                0 => &mut l[1].hip,
+                1 => &mut l[1].knee,
+                2 => &mut l[1].ankle,
+                _ => &mut l[1].toe,
+            };
+            v[part % 3] = f32::NAN;
+            assert_eq!(
+                validate_input(&input(&l, good.times)),
+                named("legs"),
+                "{part}"
+            );
+        }
+        assert_eq!(
+            bad(&|i| i.times = ClipTimes::PerClip(&[f32::NAN])),
+            named("times")
+        );
+        assert_eq!(
+            bad(&|i| i.times = ClipTimes::Blended {
+                current_anim_time: 0.2,
+                up_to_down: &[0.1, f32::INFINITY],
+            }),
+            named("times")
+        );
+        assert_eq!(
+            bad(&|i| i.times = ClipTimes::Blended {
+                current_anim_time: f32::NAN,
+                up_to_down: &[0.1],
+            }),
+            named("times")
+        );
+        // Finite numbers whose sum overflows are still valid.
+        let huge = [LegPose {
+            hip: Vec3::splat(f32::MAX),
+            knee: Vec3::splat(f32::MAX),
+            ankle: Vec3::splat(f32::MAX),
+            toe: Vec3::splat(f32::MAX),
+        }; 2];
+        assert!(!input_is_sound(&input(&huge, good.times)));
+        assert_eq!(validate_input(&input(&huge, good.times)), Ok(()));
     }
 }
