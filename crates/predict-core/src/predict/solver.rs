@@ -771,26 +771,31 @@ impl FootIk {
         // Reactive IK only runs while it has weight; otherwise it follows the predictive pose so a
         // later hand-over starts where the feet are.
         let need_reactive = alphas[..n].iter().any(|&a| a < 1.0) || pelvis_alpha < 1.0;
-        let reactive = if need_reactive {
-            if self.reactive_behind {
-                // The last frame's predictive targets: where the feet were shown.
-                self.reactive.follow(&self.output.predictive);
-            }
-            let r = self
-                .reactive
-                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?;
-            self.reactive_behind = false;
-            r
-        } else {
+        if !need_reactive {
             // What following the predictive targets gives, without writing the reactive state
-            // every frame: it catches up only when it runs again.
+            // every frame: it catches up only when it runs again. Wholly predictive, the final
+            // targets are that same record (each ankle the animated one plus the offset).
             self.reactive_behind = true;
-            let mut r = predictive;
-            for (t, &ankle) in r.feet_mut().iter_mut().zip(&raw[..n]) {
+            let out = &mut self.output;
+            out.predictive.assign(&predictive);
+            for (t, &ankle) in predictive.feet_mut().iter_mut().zip(&raw[..n]) {
                 t.ankle_world = ankle + t.offset_world;
             }
-            r
-        };
+            out.reactive.assign(&predictive);
+            out.targets.assign(&predictive);
+            out.predict_alpha = alphas;
+            out.pelvis_alpha = pelvis_alpha;
+            out.reactive_ran = false;
+            return Ok(hint);
+        }
+        if self.reactive_behind {
+            // The last frame's predictive targets: where the feet were shown.
+            self.reactive.follow(&self.output.predictive);
+        }
+        let reactive =
+            self.reactive
+                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?;
+        self.reactive_behind = false;
         let mut targets = IkTargets::new(n);
         for (f, t) in targets.feet_mut().iter_mut().enumerate() {
             let (p, r) = (predictive.feet()[f], reactive.feet()[f]);
@@ -826,7 +831,7 @@ impl FootIk {
         out.reactive.assign(&reactive);
         out.predict_alpha = alphas;
         out.pelvis_alpha = pelvis_alpha;
-        out.reactive_ran = need_reactive;
+        out.reactive_ran = true;
         Ok(hint)
     }
 
