@@ -11,13 +11,15 @@ pub const MAX_HULL_POINTS: usize = 34;
 
 /// An upper-convex polyline over progress along the swing: `x` is horizontal distance from the
 /// swing start (metres), `y` the ground (sole) height in world space (metres).
-// The length first: a short hull is read in the cache lines its points start in. Only the
-// first `len` points mean anything: a hull rebuilt in place writes no more than it keeps, and
-// equality compares those alone.
+// The length and the highest point's index first: a short hull is read in the cache lines its
+// points start in. Only the first `len` points mean anything: a hull rebuilt in place writes no
+// more than it keeps, and equality compares those alone.
 #[derive(Clone, Copy)]
 #[repr(C)]
 pub struct UpperHull {
-    len: usize,
+    len: u32,
+    /// Index of the highest point (the first of equals); 0 when empty.
+    peak: u32,
     points: [Vec2; MAX_HULL_POINTS],
 }
 
@@ -26,6 +28,7 @@ impl Default for UpperHull {
         Self {
             points: [Vec2::ZERO; MAX_HULL_POINTS],
             len: 0,
+            peak: 0,
         }
     }
 }
@@ -90,26 +93,33 @@ impl UpperHull {
             self.points[len] = p;
             len += 1;
         }
-        self.len = len;
+        let mut peak = 0;
+        for (i, p) in self.points[..len].iter().enumerate() {
+            if p.y > self.points[peak].y {
+                peak = i;
+            }
+        }
+        // At most MAX_HULL_POINTS, which a u32 holds.
+        (self.len, self.peak) = (len as u32, peak as u32);
     }
 
     /// Empties the hull.
     pub fn clear(&mut self) {
-        self.len = 0;
+        (self.len, self.peak) = (0, 0);
     }
 
     /// Makes this a copy of `other`, writing only its points (not the whole array, as `=` does).
     pub fn assign(&mut self, other: &Self) {
         let p = other.points();
         self.points[..p.len()].copy_from_slice(p);
-        self.len = p.len();
+        (self.len, self.peak) = (other.len, other.peak);
     }
 
     /// The hull's vertices, sorted by `x`.
     #[inline]
     #[must_use]
     pub fn points(&self) -> &[Vec2] {
-        &self.points[..self.len]
+        &self.points[..self.len as usize]
     }
 
     /// The hull's height at progress `x`, clamped to its ends; `None` for an empty hull.
@@ -130,18 +140,22 @@ impl UpperHull {
     }
 
     /// The highest the hull gets over `[a, b]` (clamped to its ends); `None` for an empty hull.
+    ///
+    /// The hull rises to its highest point and falls after it, so that point is the answer when
+    /// it lies in the span, and otherwise the span's end nearer to it: one lookup at most, and
+    /// no pass over the points (a swinging foot asks every frame).
     #[inline]
     #[must_use]
     pub fn max_over(&self, a: f32, b: f32) -> Option<f32> {
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
-        let ends = self.height_at(a)?.max(self.height_at(b)?);
-        Some(
-            self.points()
-                .iter()
-                .filter(|p| p.x > a && p.x < b)
-                .map(|p| p.y)
-                .fold(ends, f32::max),
-        )
+        let top = *self.points().get(self.peak as usize)?;
+        if top.x < a {
+            self.height_at(a)
+        } else if top.x > b {
+            self.height_at(b)
+        } else {
+            Some(top.y)
+        }
     }
 
     /// Reads one point of every cache line the points take (to bring them in early); the
@@ -154,7 +168,7 @@ impl UpperHull {
     /// The highest point of the hull.
     #[must_use]
     pub fn max_height(&self) -> Option<f32> {
-        self.points().iter().map(|p| p.y).reduce(f32::max)
+        self.points().get(self.peak as usize).map(|p| p.y)
     }
 }
 
@@ -185,6 +199,49 @@ mod tests {
         assert_eq!(h.max_height(), Some(0.2));
         assert_eq!(h.max_over(0.1, 0.5), Some(0.2));
         assert!((h.max_over(0.6, 0.8).unwrap() - h.height_at(0.6).unwrap()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn max_over_is_the_highest_of_the_span_on_random_hulls() {
+        // A small LCG: deterministic, no dependency.
+        let mut seed = 0x2545_f491_u32;
+        let mut next = move || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for _ in 0..200 {
+            let n = 2 + (next() * 30.0) as usize;
+            let mut x = 0.0;
+            let pts: alloc::vec::Vec<Vec2> = (0..n)
+                .map(|_| {
+                    x += 0.01 + next() * 0.1;
+                    Vec2::new(x, next() * 0.4 - 0.2)
+                })
+                .collect();
+            let h = UpperHull::from_sorted(&pts);
+            let hp = h.points();
+            let brute_top = hp.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max);
+            assert_eq!(h.max_height(), Some(brute_top));
+            for _ in 0..20 {
+                let (a, b) = (next() * (x + 0.4) - 0.2, next() * (x + 0.4) - 0.2);
+                let (lo, hi) = (a.min(b), a.max(b));
+                // The ends and every point between them.
+                let brute = hp
+                    .iter()
+                    .filter(|p| p.x > lo && p.x < hi)
+                    .map(|p| p.y)
+                    .fold(
+                        h.height_at(lo).unwrap().max(h.height_at(hi).unwrap()),
+                        f32::max,
+                    );
+                let got = h.max_over(a, b).unwrap();
+                assert!(
+                    (got - brute).abs() < 1e-6,
+                    "{got} against {brute} over [{lo}, {hi}]"
+                );
+            }
+        }
+        assert_eq!(UpperHull::default().max_over(0.0, 1.0), None);
     }
 
     #[test]
