@@ -112,9 +112,17 @@ impl SwingPlan {
         if target.y - foot_height - diagonal >= need {
             return (target, tilt);
         }
-        // The foot box's lowest corner (it tilts with the ground) must clear the path.
+        // The foot box's lowest corner (it tilts with the ground) must clear the path. Only
+        // the corners' heights are needed: the tilt's rotation matrix's middle row, dotted
+        // with each (four dot products, not four rotations).
         let fwd = flat.try_normalize().unwrap_or(Vec2::Y);
         let (x_axis, z_axis) = (Vec3::new(fwd.y, 0.0, -fwd.x), Vec3::new(fwd.x, 0.0, fwd.y));
+        let q = tilt;
+        let row_y = Vec3::new(
+            2.0 * (q.x * q.y + q.w * q.z),
+            1.0 - 2.0 * (q.x * q.x + q.z * q.z),
+            2.0 * (q.y * q.z - q.w * q.x),
+        );
         let mut lowest = f32::INFINITY;
         for (cx, cz) in [
             (self.foot_half.x, back),
@@ -123,7 +131,7 @@ impl SwingPlan {
             (-self.foot_half.x, front),
         ] {
             let c = x_axis * cx + Vec3::Y * -foot_height + z_axis * cz;
-            lowest = lowest.min((tilt * c).y);
+            lowest = lowest.min(row_y.dot(c));
         }
         let floor = need - lowest;
         if target.y < floor {
