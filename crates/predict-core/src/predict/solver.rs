@@ -578,8 +578,8 @@ impl FootIk {
             input.weights,
         )?;
         let clip_count = group.len();
-        // Each clip's time, and each foot's remaining swing in every clip's own time.
-        let mut remaining = [group.unmix(0.0); MAX_FEET];
+        // Each clip's time (each foot's remaining swing in every clip's own time follows, foot
+        // by foot).
         let times: PerClip = match input.times {
             ClipTimes::PerClip(t) => {
                 if t.len() != clip_count {
@@ -592,15 +592,7 @@ impl FootIk {
                 for (i, c) in input.clips.iter().enumerate() {
                     wrapped[i] = c.phases.wrap_time(t[i]);
                 }
-                let times = group.per_clip(&wrapped[..clip_count]);
-                for (f, r) in remaining.iter_mut().enumerate().take(n) {
-                    let mut v = [0.0f32; MAX_BLEND_CLIPS];
-                    for (i, c) in input.clips.iter().enumerate() {
-                        v[i] = c.phases.remaining_swing(f, times[i]);
-                    }
-                    *r = group.per_clip(&v[..clip_count]);
-                }
-                times
+                group.per_clip(&wrapped[..clip_count])
             }
             ClipTimes::Blended {
                 current_anim_time,
@@ -611,9 +603,6 @@ impl FootIk {
                         found: up_to_down.len(),
                         expected: n,
                     });
-                }
-                for (f, r) in remaining.iter_mut().enumerate().take(n) {
-                    *r = group.unmix(up_to_down[f]);
                 }
                 group.unmix(current_anim_time)
             }
@@ -634,22 +623,22 @@ impl FootIk {
         for f in 0..n {
             // Real seconds to landing: followers play at the leader's progress, so a clip's own
             // remaining time r_i lasts r_i·T_L/T_i; averaged over the clips in a swing.
-            let r_leader = real_remaining(&group, &remaining[f]);
-            let mixed = group.mix(&remaining[f]);
+            let remaining = match input.times {
+                ClipTimes::PerClip(_) => {
+                    let mut v = [0.0f32; MAX_BLEND_CLIPS];
+                    for (i, c) in input.clips.iter().enumerate() {
+                        v[i] = c.phases.remaining_swing(f, times[i]);
+                    }
+                    group.per_clip(&v[..clip_count])
+                }
+                ClipTimes::Blended { up_to_down, .. } => group.unmix(up_to_down[f]),
+            };
+            let (r_leader, mixed) = swing_timing(&group, &remaining);
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
             if swinging && !was {
                 let config = &self.foot_config(f, config);
-                self.lift(
-                    f,
-                    input,
-                    &group,
-                    &times,
-                    &remaining[f],
-                    &raw,
-                    terrain,
-                    config,
-                );
+                self.lift(f, input, &group, &times, &remaining, &raw, terrain, config);
             } else if !swinging && was {
                 let config = &self.foot_config(f, config);
                 self.land(f, input, &raw, terrain, config);
@@ -1101,15 +1090,28 @@ impl FootIk {
 /// Real seconds until landing from each clip's own remaining swing time (see `update`).
 #[inline(always)]
 fn real_remaining(group: &SyncGroup, remaining: &PerClip) -> f32 {
+    swing_timing(group, remaining).0
+}
+
+/// [`real_remaining`], and the blend of the clips' remaining swings (the engine's mixed
+/// `UptoDown`, [`SyncGroup::mix`]), in one pass over the clips.
+#[inline(always)]
+fn swing_timing(group: &SyncGroup, remaining: &PerClip) -> (f32, f32) {
     let leader_length = group.lengths()[group.leader()];
-    let (mut sum, mut weight) = (0.0, 0.0);
-    for (i, (&w, &len)) in group.weights().iter().zip(group.lengths()).enumerate() {
-        if w > 0.0 && remaining[i] > 0.0 {
-            sum += w * remaining[i] * leader_length / len;
+    let (mut sum, mut weight, mut mixed) = (0.0, 0.0, 0.0);
+    for ((&w, &len), &r) in group
+        .weights()
+        .iter()
+        .zip(group.lengths())
+        .zip(remaining.iter())
+    {
+        mixed += w * r;
+        if w > 0.0 && r > 0.0 {
+            sum += w * r * leader_length / len;
             weight += w;
         }
     }
-    if weight > 0.0 { sum / weight } else { 0.0 }
+    (if weight > 0.0 { sum / weight } else { 0.0 }, mixed)
 }
 
 /// Snaps an eased weight onto its target once it is within 1e-4.
