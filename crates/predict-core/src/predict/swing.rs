@@ -140,14 +140,18 @@ impl SwingPlan {
         (target, tilt)
     }
 
-    /// The foot's ground tilt at swing progress `u`.
+    /// The foot's ground tilt at swing progress `u`: eased from the lift-off's to the landing's
+    /// by a normalised lerp. It keeps to the slerp's arc, only ahead of or behind it along the
+    /// arc: by under 0.001 rad for tilts 0.6 rad apart, 0.007 rad for 1.2 (the most two tilts of
+    /// the predictor's 0.6 rad limit can be), without the slerp's chain of `acos`, `sin` and a
+    /// division on every swinging frame.
     #[inline]
     #[must_use]
     pub fn tilt_at(&self, u: f32) -> Quat {
         if self.start_tilt == self.end_tilt {
             return self.start_tilt; // level or one slope from lift-off to landing
         }
-        self.start_tilt.slerp(self.end_tilt, smootherstep(u))
+        self.start_tilt.lerp(self.end_tilt, smootherstep(u))
     }
 }
 
@@ -170,6 +174,38 @@ mod tests {
             landing: Vec3::new(0.0, landing, 1.0),
             duration: 0.5,
             hull: UpperHull::from_sorted(hull),
+        }
+    }
+
+    #[test]
+    fn the_tilt_eases_from_lift_off_to_landing_as_a_slerp_would() {
+        // The rotation angle from `a` to `b` (by its sine: precise for small angles).
+        let apart = |a: Quat, b: Quat| 2.0 * (a * b.inverse()).xyz().length().min(1.0).asin();
+        let mut p = plan(&[Vec2::ZERO, Vec2::X], 0.0);
+        for (a, b, bound) in [
+            (Quat::IDENTITY, Quat::from_rotation_x(0.6), 1e-3),
+            (
+                Quat::from_rotation_x(-0.6),
+                Quat::from_rotation_x(0.6),
+                7.5e-3,
+            ),
+            (
+                Quat::from_rotation_z(-0.6),
+                Quat::from_rotation_x(0.6),
+                3e-3,
+            ),
+            (Quat::from_rotation_x(0.3), Quat::from_rotation_z(0.1), 5e-4),
+        ] {
+            (p.start_tilt, p.end_tilt) = (a, b);
+            assert!(apart(p.tilt_at(0.0), a) < 1e-5);
+            assert!(apart(p.tilt_at(1.0), b) < 1e-5);
+            for k in 0..=40 {
+                let u = k as f32 / 40.0;
+                let t = p.tilt_at(u);
+                assert!((t.length() - 1.0).abs() < 1e-5);
+                let slerp = a.slerp(b, smootherstep(u));
+                assert!(apart(t, slerp) < bound, "u {u}: {t:?} against {slerp:?}");
+            }
         }
     }
 
