@@ -75,8 +75,13 @@ impl IkTargets {
             *self = *other;
             return;
         }
-        self.count = n;
-        self.feet[..n].copy_from_slice(&other.feet[..n]);
+        // A biped's two feet as one fixed-size copy (no call to `memcpy` for a count it must
+        // look at).
+        if n == 2 {
+            (self.feet[0], self.feet[1]) = (other.feet[0], other.feet[1]);
+        } else {
+            self.feet[..n].copy_from_slice(&other.feet[..n]);
+        }
         self.pelvis_offset = other.pelvis_offset;
     }
 }
@@ -91,4 +96,27 @@ pub fn approach(current: f32, target: f32, speed: f32, dt: f32) -> f32 {
     }
     let k = 1.0 - crate::math::exp(-speed.max(0.0) * dt.max(0.0));
     current + (target - current) * k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_assigned_record_equals_its_source_for_any_foot_count() {
+        for (from, to) in [(2, 2), (4, 4), (1, 1), (3, 3), (2, 4), (4, 2)] {
+            let mut src = IkTargets::new(from);
+            for (i, f) in src.feet_mut().iter_mut().enumerate() {
+                f.ankle_world = Vec3::splat(i as f32 + 1.0);
+                f.offset_world = Vec3::new(0.0, i as f32 * 0.1, 0.0);
+                f.tilt = Quat::from_rotation_x(0.1 * i as f32);
+                f.alpha = 0.5;
+            }
+            src.pelvis_offset = Vec3::Y * -0.05;
+            let mut dst = IkTargets::new(to);
+            dst.assign(&src);
+            assert_eq!(dst, src, "{from} feet over {to}");
+            assert_eq!(dst.feet().len(), from);
+        }
+    }
 }
