@@ -401,8 +401,9 @@ impl FootIk {
         self
     }
 
-    /// Hints the processor to start loading this solver's state (not its debug record) into its
-    /// caches, and returns at once: nothing changes.
+    /// Hints the processor to start loading the part of this solver's state a frame reads into
+    /// its caches, and returns at once: nothing changes. (Not the debug record, nor the reactive
+    /// baseline's state, read only while reactive IK has weight.)
     ///
     /// A crowd's solvers are seldom in cache when their frame comes, and each
     /// [`update`](Self::update) would wait on their state's lines. Updating them in turn, call
@@ -422,7 +423,14 @@ impl FootIk {
     /// ```
     #[inline]
     pub fn prefetch(&self) {
-        crate::cache::prefetch(self);
+        // The header, the feet, the output and a biped's two plans (the first two thirds of the
+        // solver); a quadruped's other two plans beside them.
+        const BIPED: usize =
+            core::mem::offset_of!(FootIk, plans) + 2 * core::mem::size_of::<Option<SwingPlan>>();
+        crate::cache::prefetch_ptr(core::ptr::from_ref(self).cast::<[u8; BIPED]>());
+        if self.count > 2 {
+            crate::cache::prefetch_ptr(self.plans[2..].as_ptr().cast::<[Option<SwingPlan>; 2]>());
+        }
     }
 
     /// Hints the debug record into cache (what a lift-off writes), as
