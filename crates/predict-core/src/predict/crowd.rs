@@ -6,7 +6,8 @@ use core::fmt;
 
 use glam::Vec3;
 
-use super::{FootIk, FrameInput, SolveError, TerrainBox};
+use super::solver::LiftHint;
+use super::{FootIk, FrameInput, SolveError};
 use crate::config::PredictConfig;
 use crate::terrain::{RegionPrefetch, Terrain};
 
@@ -54,7 +55,7 @@ const IN_FLIGHT: usize = 8;
 #[derive(Clone, Debug)]
 pub struct CrowdUpdate {
     /// Each solver's hint from its last update: where its next lift-off reads the terrain.
-    hints: Vec<Option<TerrainBox>>,
+    hints: Vec<Option<LiftHint>>,
     /// The regions loading, the first `loading_len` of them.
     loading: [RegionPrefetch; IN_FLIGHT],
     loading_len: usize,
@@ -120,10 +121,13 @@ impl CrowdUpdate {
                     self.loading.swap(k, self.loading_len);
                 }
             }
-            if let Some(&Some((min, max))) = self.hints.get(i + TERRAIN_AHEAD)
+            if let Some(&Some(LiftHint {
+                region: (min, max),
+                feet,
+            })) = self.hints.get(i + TERRAIN_AHEAD)
                 && self.loading_len < IN_FLIGHT
             {
-                solvers[i + TERRAIN_AHEAD].prefetch_debug();
+                solvers[i + TERRAIN_AHEAD].prefetch_debug(feet);
                 let region = &mut self.loading[self.loading_len];
                 *region = RegionPrefetch::new(min, max);
                 if terrain.prefetch_step(region) {

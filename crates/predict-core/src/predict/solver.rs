@@ -52,6 +52,15 @@ pub enum ClipTimes<'a> {
 /// ([`FootIk::update_hinted`]).
 pub type TerrainBox = (Vec3, Vec3);
 
+/// Where a lift-off due within the next frame will read the terrain, and which feet lift
+/// ([`FootIk::update_hinted`]'s box, with the feet a crowd hints the debug records of).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LiftHint {
+    pub(crate) region: TerrainBox,
+    /// Bit `f` for foot `f`.
+    pub(crate) feet: u8,
+}
+
 /// Everything the solver reads in one frame.
 #[derive(Clone, Copy, Debug)]
 pub struct FrameInput<'a> {
@@ -433,11 +442,15 @@ impl FootIk {
         }
     }
 
-    /// Hints the debug record into cache (what a lift-off writes), as
-    /// [`prefetch`](Self::prefetch) does the state.
+    /// Hints the debug records of `feet` (bit `f` for foot `f`) into cache (what their
+    /// lift-offs write), as [`prefetch`](Self::prefetch) does the state.
     #[inline]
-    pub(crate) fn prefetch_debug(&self) {
-        crate::cache::prefetch(&*self.debug);
+    pub(crate) fn prefetch_debug(&self, feet: u8) {
+        for (f, debug) in self.debug.iter().enumerate() {
+            if feet & (1 << f) != 0 {
+                crate::cache::prefetch(debug);
+            }
+        }
     }
 
     /// Terrain queries made by the predictor so far (sweeps and profiles; reactive traces are
@@ -536,7 +549,7 @@ impl FootIk {
         config: &PredictConfig,
     ) -> Result<(&FrameOutput, Option<TerrainBox>), SolveError> {
         let hint = self.solve::<T, true, false>(input, terrain, config)?;
-        Ok((&self.output, hint))
+        Ok((&self.output, hint.map(|h| h.region)))
     }
 
     /// [`update_hinted`](Self::update_hinted) with `config` already validated (a crowd's one
@@ -546,7 +559,7 @@ impl FootIk {
         input: &FrameInput<'_>,
         terrain: &T,
         config: &PredictConfig,
-    ) -> Result<Option<TerrainBox>, SolveError> {
+    ) -> Result<Option<LiftHint>, SolveError> {
         self.solve::<T, true, true>(input, terrain, config)
     }
 
@@ -557,7 +570,7 @@ impl FootIk {
         input: &FrameInput<'_>,
         terrain: &T,
         config: &PredictConfig,
-    ) -> Result<Option<TerrainBox>, SolveError> {
+    ) -> Result<Option<LiftHint>, SolveError> {
         self.warm();
         if !CHECKED {
             config.validate()?;
@@ -841,7 +854,7 @@ impl FootIk {
         times: &PerClip,
         raw: &[Vec3; MAX_FEET],
         config: &PredictConfig,
-    ) -> Option<TerrainBox> {
+    ) -> Option<LiftHint> {
         if input.dt <= 0.0 {
             return None;
         }
@@ -854,7 +867,7 @@ impl FootIk {
         // 0.1 m does), and the landing sweep's reach above and below.
         let r = half.z + 0.04;
         let grow = Vec3::new(r, config.vertical_trace_height + 0.3, r);
-        let mut region: Option<TerrainBox> = None;
+        let mut region: Option<LiftHint> = None;
         for (f, foot) in self.feet[..self.count].iter().enumerate() {
             if foot.in_swing || !phases.lifts_within(f, times[leader], input.dt) {
                 continue;
@@ -865,7 +878,19 @@ impl FootIk {
             let start = raw[f];
             let end = start + velocity * (phases.length() / swings);
             let (lo, hi) = (start.min(end) - grow, start.max(end) + grow);
-            region = Some(region.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+            region = Some(region.map_or(
+                LiftHint {
+                    region: (lo, hi),
+                    feet: 1 << f,
+                },
+                |LiftHint {
+                     region: (a, b),
+                     feet,
+                 }| LiftHint {
+                    region: (a.min(lo), b.max(hi)),
+                    feet: feet | 1 << f,
+                },
+            ));
         }
         region
     }
