@@ -732,6 +732,43 @@ pub(crate) fn ray_down(t: &DownTri, origin: Vec3, max_distance: f32) -> Option<(
     (d >= 0.0 && d <= max_distance).then_some((d, t.inv < 0.0))
 }
 
+impl DownTri {
+    /// Whether a ray straight down meets the triangle's back face (its footprint is clockwise).
+    #[inline]
+    pub(crate) fn back_face(&self) -> bool {
+        self.inv < 0.0
+    }
+
+    /// [`ray_down`] for four rays at once, one a lane (origins `x`, `y`, `z`, reaches
+    /// `max_distance`): which hit, and their distances (meaningful where they hit). The same
+    /// arithmetic, lane by lane, so each lane's answer is `ray_down`'s.
+    #[inline]
+    pub(crate) fn ray_down_lanes(
+        &self,
+        x: Vec4,
+        y: Vec4,
+        z: Vec4,
+        max_distance: Vec4,
+    ) -> (BVec4A, Vec4) {
+        let splat = Vec4::splat;
+        let (sx, sy, sz) = (
+            x - splat(self.c0.x),
+            y - splat(self.c0.y),
+            z - splat(self.c0.z),
+        );
+        let u = (sz * splat(self.e2.x) - sx * splat(self.e2.z)) * splat(self.inv);
+        let v = (sx * splat(self.e1.z) - sz * splat(self.e1.x)) * splat(self.inv);
+        let d = sy - (u * splat(self.e1.y) + v * splat(self.e2.y));
+        let beyond = v.cmplt(Vec4::ZERO) | (u + v).cmpgt(Vec4::ONE);
+        let hit = u.cmpge(Vec4::ZERO)
+            & u.cmple(Vec4::ONE)
+            & !beyond
+            & d.cmpge(Vec4::ZERO)
+            & d.cmple(max_distance);
+        (hit, d)
+    }
+}
+
 /// Ray–triangle (Möller–Trumbore), two-sided. Returns `(distance, back_face)`.
 pub(crate) fn ray_tri(t: &Tri, dir: Vec3, max_distance: f32) -> Option<(f32, bool)> {
     let e1 = t[1] - t[0];
@@ -978,6 +1015,35 @@ pub(crate) mod tests {
         let (_, back) = ray_tri(&floor(2.0), Vec3::Y, 5.0).unwrap();
         assert!(back);
         assert!(ray_tri(&floor(-2.0), Vec3::NEG_Y, 1.0).is_none());
+    }
+
+    #[test]
+    fn straight_down_rays_in_lanes_are_each_the_single_ray_test() {
+        let mut r = uniform(0x51ed_270b);
+        let mut hits = 0;
+        for _ in 0..20_000 {
+            let t: Tri = [0, 1, 2].map(|_| Vec3::new(r(), r() * 0.5, r()));
+            let Some(down) = down_tri(&t) else { continue };
+            let o: [Vec3; 4] = core::array::from_fn(|_| Vec3::new(r(), 0.2 + r() * 0.5, r()));
+            let reach: [f32; 4] = core::array::from_fn(|_| r() * 0.8);
+            let lane = |f: fn(&Vec3) -> f32| Vec4::new(f(&o[0]), f(&o[1]), f(&o[2]), f(&o[3]));
+            let (hit, d) = down.ray_down_lanes(
+                lane(|o| o.x),
+                lane(|o| o.y),
+                lane(|o| o.z),
+                Vec4::from_array(reach),
+            );
+            for k in 0..4 {
+                let one = ray_down(&down, o[k], reach[k]);
+                assert_eq!(hit.test(k), one.is_some(), "{t:?} from {}", o[k]);
+                if let Some((dist, back)) = one {
+                    assert_eq!(d[k].to_bits(), dist.to_bits());
+                    assert_eq!(back, down.back_face());
+                    hits += 1;
+                }
+            }
+        }
+        assert!(hits > 1000, "{hits} hits: the test must see many");
     }
 
     #[test]

@@ -1,9 +1,9 @@
 //! A terrain's triangles around one spot, gathered once for several queries there.
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use super::TerrainError;
-use super::mesh::{PreparedSweep, Triangles, first, ray_hit};
+use super::mesh::{PreparedSweep, Triangles, ray_hit};
 use super::narrow;
 use super::query::{BoxSweep, MAX_RAY_BATCH, ProfileHit, RayHit, SweepHit, validate_ray_batch};
 
@@ -171,9 +171,29 @@ impl TrianglePatch {
         if !origins.iter().all(|&o| self.covers(o - down, o)) {
             return None;
         }
+        // The rays four to a group of lanes, each lane its own ray with its own reach (its best
+        // hit's distance once it has one): the same tests in the same arithmetic as one ray at
+        // a time, but a triangle's pairs pass or fail as bits, not as branches each (which of
+        // them pass is data no predictor learns: a crowd's lift-off has no history of it).
         let k = origins.len();
-        let mut limits = [max_distance; MAX_RAY_BATCH];
-        let mut best: [Option<(f32, bool, u32)>; MAX_RAY_BATCH] = [None; MAX_RAY_BATCH];
+        const GROUPS: usize = MAX_RAY_BATCH / 4;
+        let groups = k.div_ceil(4);
+        let lanes = |f: &dyn Fn(&Vec3) -> f32| {
+            let mut out = [Vec4::ZERO; GROUPS];
+            for (r, o) in origins.iter().enumerate() {
+                out[r / 4][r % 4] = f(o);
+            }
+            out
+        };
+        let (ox, oy, oz) = (lanes(&|o| o.x), lanes(&|o| o.y), lanes(&|o| o.z));
+        // Lanes past the last ray: a reach below zero, which no distance meets.
+        let mut limits = [Vec4::splat(-1.0); GROUPS];
+        for r in 0..k {
+            limits[r / 4][r % 4] = max_distance;
+        }
+        // Each ray's best: its slot (as a float: slots are small) and whether it is a back face.
+        let mut slots = [Vec4::splat(-1.0); GROUPS];
+        let mut backs = [Vec4::ZERO; GROUPS];
         let grow = 1e-4;
         for slot in 0..self.len {
             let c = self.corners[slot];
@@ -181,34 +201,36 @@ impl TrianglePatch {
                 continue; // vertical: no ray straight down meets it (as `cast_ray` finds)
             };
             let (lo, hi) = (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
-            for r in 0..k {
-                let o = origins[r];
-                // Off the triangle's bounds (a hair of slack: the exact test decides). The
-                // tests combined without branching: one branch, taken for most pairs, where
-                // each test's own would be a guess (a crowd's lift-off has no history of them).
-                if (o.x < lo.x - grow)
-                    | (o.x > hi.x + grow)
-                    | (o.z < lo.z - grow)
-                    | (o.z > hi.z + grow)
-                    | (o.y + grow < lo.y)
-                    | (o.y - limits[r] - grow > hi.y)
-                {
-                    continue;
-                }
-                if let Some((d, back)) = narrow::ray_down(&tri, o, limits[r])
-                    && best[r].is_none_or(|(bd, _, bs)| first((d, slot as u32), (bd, bs)))
-                {
-                    limits[r] = d;
-                    best[r] = Some((d, back, slot as u32));
-                }
+            let splat = Vec4::splat;
+            let back = splat(if tri.back_face() { 1.0 } else { 0.0 });
+            for g in 0..groups {
+                let (x, y, z, limit) = (ox[g], oy[g], oz[g], limits[g]);
+                // Off the triangle's bounds (a hair of slack: the exact test decides).
+                let off = x.cmplt(splat(lo.x - grow))
+                    | x.cmpgt(splat(hi.x + grow))
+                    | z.cmplt(splat(lo.z - grow))
+                    | z.cmpgt(splat(hi.z + grow))
+                    | (y + splat(grow)).cmplt(splat(lo.y))
+                    | (y - limit - splat(grow)).cmpgt(splat(hi.y));
+                let (hit, d) = tri.ray_down_lanes(x, y, z, limit);
+                // A hit no farther than the reach is nearer than the best (equal only to a
+                // lower slot's, which keeps it): `first` of (distance, slot).
+                let take = hit & !off & (d.cmplt(limit) | slots[g].cmplt(Vec4::ZERO));
+                limits[g] = Vec4::select(take, d, limit);
+                slots[g] = Vec4::select(take, splat(slot as f32), slots[g]);
+                backs[g] = Vec4::select(take, back, backs[g]);
             }
         }
         // The batch is validated: each hit straight from its ray's origin (`NEG_Y` is a unit
         // direction already, as the ray's validation would leave it).
         for r in 0..k {
-            out[r] = best[r].map(|(d, back, slot)| RayHit {
-                triangle: self.index[slot as usize],
-                ..ray_hit(self, origins[r], Vec3::NEG_Y, d, back, slot)
+            let (g, l) = (r / 4, r % 4);
+            out[r] = (slots[g][l] >= 0.0).then(|| {
+                let (d, back, slot) = (limits[g][l], backs[g][l] > 0.0, slots[g][l] as u32);
+                RayHit {
+                    triangle: self.index[slot as usize],
+                    ..ray_hit(self, origins[r], Vec3::NEG_Y, d, back, slot)
+                }
             });
         }
         Some(Ok(()))
