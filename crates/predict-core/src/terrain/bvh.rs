@@ -509,9 +509,13 @@ fn widen(bin: &[Node]) -> (Vec<Quad>, usize, usize) {
                 .filter(|&i| bin[kids[i]].count == 0)
                 .max_by(|&i, &j| area(&bin[kids[i]]).total_cmp(&area(&bin[kids[j]])));
             let Some(i) = open else { break };
+            // Its two children take its place, in order: the slots keep the binary tree's
+            // depth-first order, so a traversal in slot order meets the leaves' triangles in
+            // ascending index (a gather's patch comes out sorted).
             let c = bin[kids[i]];
+            kids.copy_within(i + 1..k, i + 2);
             kids[i] = c.first as usize;
-            kids[k] = c.first as usize + 1;
+            kids[i + 1] = c.first as usize + 1;
             k += 1;
         }
         let q = quads.len();
@@ -1226,6 +1230,19 @@ mod tests {
                 "grid {n}: a triangle twice or never"
             );
             assert_eq!((nodes, depth), (terrain.node_count(), terrain.depth()));
+            // Depth first in slot order, the leaves' triangles run 0, 1, 2, … (a gather comes
+            // out sorted).
+            let (mut next, mut order) = (0u32, alloc::vec![*terrain.node(0)]);
+            while let Some(node) = order.pop() {
+                if node.count > 0 {
+                    assert_eq!(node.first, next, "grid {n}: a leaf out of slot order");
+                    next += node.count;
+                    continue;
+                }
+                let quad = &terrain.nodes[node.first as usize].0;
+                order.extend(quad.iter().rev().filter(|c| c.count != EMPTY));
+            }
+            assert_eq!(next as usize, tris);
             // The root's quad holds it alone.
             assert!(terrain.nodes[0].0[1..].iter().all(|c| c.count == EMPTY));
         }
