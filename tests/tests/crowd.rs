@@ -226,6 +226,19 @@ fn a_region_prefetch_walks_the_tree_down_and_ends() {
     // Once done, it stays done.
     assert!(!terrain.prefetch_step(&mut region));
 
+    // A box over the whole terrain: a level wider than the frontier keeps its first
+    // `PREFETCH_FRONTIER` nodes, and the walk still ends.
+    let mut all = RegionPrefetch::new(Vec3::splat(-1.0), Vec3::splat(65.0));
+    let mut steps = 0;
+    while terrain.prefetch_step(&mut all) {
+        steps += 1;
+        assert!(
+            steps <= terrain.depth() + 2,
+            "a step a level: {steps} steps"
+        );
+    }
+    assert!(all.is_done() && steps >= 3);
+
     // A box beside the terrain meets no node: the first step ends it.
     let mut away = RegionPrefetch::new(Vec3::splat(100.0), Vec3::splat(101.0));
     assert!(!terrain.prefetch_step(&mut away));
