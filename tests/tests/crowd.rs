@@ -207,13 +207,11 @@ fn grid(n: usize) -> TriangleTerrain {
     TriangleTerrain::new(m.vertices, m.triangles).unwrap()
 }
 
-#[test]
-fn a_region_prefetch_walks_the_tree_down_and_ends() {
-    let terrain = grid(64);
-    let mut region = RegionPrefetch::new(Vec3::new(10.0, -1.0, 10.0), Vec3::new(12.0, 1.0, 11.0));
-    assert!(!region.is_done());
+/// Steps `region` on `terrain` to its end, a level a step (never more steps than the tree has
+/// levels and two); the steps taken.
+fn walk_to_end(terrain: &TriangleTerrain, region: &mut RegionPrefetch) -> usize {
     let mut steps = 0;
-    while terrain.prefetch_step(&mut region) {
+    while terrain.prefetch_step(region) {
         steps += 1;
         assert!(
             steps <= terrain.depth() + 2,
@@ -221,6 +219,15 @@ fn a_region_prefetch_walks_the_tree_down_and_ends() {
         );
     }
     assert!(region.is_done());
+    steps
+}
+
+#[test]
+fn a_region_prefetch_walks_the_tree_down_and_ends() {
+    let terrain = grid(64);
+    let mut region = RegionPrefetch::new(Vec3::new(10.0, -1.0, 10.0), Vec3::new(12.0, 1.0, 11.0));
+    assert!(!region.is_done());
+    let steps = walk_to_end(&terrain, &mut region);
     // The root, a level or more of nodes, then the leaves' corners.
     assert!(steps >= 3, "{steps} steps, depth {}", terrain.depth());
     // Once done, it stays done.
@@ -229,15 +236,7 @@ fn a_region_prefetch_walks_the_tree_down_and_ends() {
     // A box over the whole terrain: a level wider than the frontier keeps its first
     // `PREFETCH_FRONTIER` nodes, and the walk still ends.
     let mut all = RegionPrefetch::new(Vec3::splat(-1.0), Vec3::splat(65.0));
-    let mut steps = 0;
-    while terrain.prefetch_step(&mut all) {
-        steps += 1;
-        assert!(
-            steps <= terrain.depth() + 2,
-            "a step a level: {steps} steps"
-        );
-    }
-    assert!(all.is_done() && steps >= 3);
+    assert!(walk_to_end(&terrain, &mut all) >= 3);
 
     // A box beside the terrain meets no node: the first step ends it.
     let mut away = RegionPrefetch::new(Vec3::splat(100.0), Vec3::splat(101.0));
