@@ -644,21 +644,27 @@ impl FootIk {
         for f in 0..n {
             // Real seconds to landing: followers play at the leader's progress, so a clip's own
             // remaining time r_i lasts r_i·T_L/T_i; averaged over the clips in a swing.
-            let remaining = match input.times {
+            // (Each clip's remaining swing, made into a `PerClip` only for a lift-off.)
+            let mut own = [0.0f32; MAX_BLEND_CLIPS];
+            let unmixed;
+            let remaining: &[f32] = match input.times {
                 ClipTimes::PerClip(_) => {
-                    let mut v = [0.0f32; MAX_BLEND_CLIPS];
                     for (i, c) in input.clips.iter().enumerate() {
-                        v[i] = c.phases.remaining_swing(f, times[i]);
+                        own[i] = c.phases.remaining_swing(f, times[i]);
                     }
-                    group.per_clip(&v[..clip_count])
+                    &own[..clip_count]
                 }
-                ClipTimes::Blended { up_to_down, .. } => group.unmix(up_to_down[f]),
+                ClipTimes::Blended { up_to_down, .. } => {
+                    unmixed = group.unmix(up_to_down[f]);
+                    &unmixed
+                }
             };
-            let (r_leader, mixed) = swing_timing(&group, &remaining);
+            let (r_leader, mixed) = swing_timing(&group, remaining);
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
             if swinging && !was {
                 let config = &self.foot_config(f, config);
+                let remaining = group.per_clip(remaining);
                 self.lift(f, input, &group, &times, &remaining, &raw, terrain, config);
             } else if !swinging && was {
                 let config = &self.foot_config(f, config);
@@ -1129,7 +1135,7 @@ fn real_remaining(group: &SyncGroup, remaining: &PerClip) -> f32 {
 /// [`real_remaining`], and the blend of the clips' remaining swings (the engine's mixed
 /// `UptoDown`, [`SyncGroup::mix`]), in one pass over the clips.
 #[inline(always)]
-fn swing_timing(group: &SyncGroup, remaining: &PerClip) -> (f32, f32) {
+fn swing_timing(group: &SyncGroup, remaining: &[f32]) -> (f32, f32) {
     let leader_length = group.lengths()[group.leader()];
     let (mut sum, mut weight, mut mixed) = (0.0, 0.0, 0.0);
     for ((&w, &len), &r) in group
