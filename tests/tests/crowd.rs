@@ -6,7 +6,10 @@ use predict_core::clip::Clip;
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::predict::{ClipTimes, CrowdUpdate, FootIk, FrameInput, LegPose, SolveError};
-use predict_core::terrain::{BruteForceTerrain, RegionPrefetch, Terrain, TriangleTerrain};
+use predict_core::terrain::{
+    BoxSweep, BruteForceTerrain, ProfileQuery, RegionPrefetch, Terrain, TrianglePatch,
+    TriangleTerrain, Walked,
+};
 use predict_eval::gait;
 use predict_eval::scenes;
 use predict_eval::sim::Character;
@@ -104,6 +107,13 @@ fn a_crowd_frame_is_each_solvers_own_update() {
         }
     }
     assert!(together.iter().all(|ik| ik.prediction_queries() > 4));
+    // Lift-offs were handed their regions walked whole (their landings and transition points
+    // read from the walks' leaves), and each gave the update's very answers above.
+    let (handed, whole) = frame.walks();
+    assert!(
+        whole > 20 && whole <= handed,
+        "{handed} handed, {whole} whole"
+    );
 }
 
 #[test]
@@ -232,11 +242,42 @@ fn a_region_prefetch_walks_the_tree_down_and_ends() {
     assert!(steps >= 3, "{steps} steps, depth {}", terrain.depth());
     // Once done, it stays done.
     assert!(!terrain.prefetch_step(&mut region));
+    // It met few leaves, so it knows them all: it covers what lies in its box, and a
+    // transition profile and a gather there give, from those leaves, the tree's answers.
+    assert!(region.covers(region.min(), region.max()));
+    assert!(!region.covers(region.min(), region.max() + Vec3::X));
+    let walked = Walked {
+        terrain: &terrain,
+        region: Some(&region),
+    };
+    let query = ProfileQuery {
+        start: Vec3::new(10.3, 0.8, 10.2),
+        end: Vec3::new(11.7, 0.8, 10.8),
+        count: 12,
+        half_extents: Vec3::new(0.06, 0.05, 0.13),
+        yaw: 0.4,
+        max_distance: 0.9,
+        max_distance_last: 0.9,
+    };
+    let (mut got, mut want) = ([None; 12], [None; 12]);
+    walked.profile_times(&query, &mut got).unwrap();
+    terrain.profile_times(&query, &mut want).unwrap();
+    assert_eq!(got, want);
+    assert!(want.iter().all(Option::is_some), "{want:?}");
+    let (lo, hi) = (Vec3::new(10.5, -0.9, 10.2), Vec3::new(11.5, 1.0, 10.9));
+    let (mut a, mut b) = (TrianglePatch::new(), TrianglePatch::new());
+    assert!(walked.gather(lo, hi, &mut a) && terrain.gather(lo, hi, &mut b));
+    assert!(!a.is_empty() && a.len() == b.len());
+    let down = BoxSweep::vertical(Vec3::new(11.0, 0.8, 10.5), Vec3::splat(0.1), 0.3, 1.0);
+    assert_eq!(a.sweep_box(&down), b.sweep_box(&down));
+    assert!(b.sweep_box(&down).unwrap().unwrap().is_some());
 
     // A box over the whole terrain: a level wider than the frontier keeps its first
     // `PREFETCH_FRONTIER` nodes, and the walk still ends.
     let mut all = RegionPrefetch::new(Vec3::splat(-1.0), Vec3::splat(65.0));
     assert!(walk_to_end(&terrain, &mut all) >= 3);
+    // It dropped nodes, so it covers nothing: every query goes to the tree.
+    assert!(!all.covers(Vec3::splat(10.0), Vec3::splat(10.5)));
 
     // A box beside the terrain meets no node: the first step ends it.
     let mut away = RegionPrefetch::new(Vec3::splat(100.0), Vec3::splat(101.0));
@@ -245,12 +286,14 @@ fn a_region_prefetch_walks_the_tree_down_and_ends() {
     // A box with a NaN bound meets nothing.
     let mut nan = RegionPrefetch::new(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::splat(1.0));
     assert!(!terrain.prefetch_step(&mut nan));
+    assert!(!nan.covers(Vec3::splat(0.5), Vec3::splat(0.6)));
 
     // A terrain without a tree loads nothing (the trait's default).
     let brute: BruteForceTerrain = terrain.to_brute_force();
     let mut none = RegionPrefetch::new(Vec3::ZERO, Vec3::splat(64.0));
     assert!(!brute.prefetch_step(&mut none));
     assert!(none.is_done());
+    assert!(!none.covers(Vec3::ONE, Vec3::splat(2.0)));
 }
 
 #[test]

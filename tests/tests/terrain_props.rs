@@ -7,7 +7,8 @@ use parry3d::shape::{Cuboid, TriMesh};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::terrain::{
     BoxSweep, BruteForceTerrain, HitStatus, MAX_RAY_BATCH, PATCH_TRIANGLES, ProfileHit,
-    ProfileQuery, Ray, RayHit, SweepHit, Terrain, TerrainError, TrianglePatch, TriangleTerrain,
+    ProfileQuery, Ray, RayHit, RegionPrefetch, SweepHit, Terrain, TerrainError, TrianglePatch,
+    TriangleTerrain, Walked,
 };
 use predict_tests::strategies::{TestMesh, direction, rotation, rough_heightfield, triangle_soup};
 use proptest::prelude::*;
@@ -310,6 +311,58 @@ proptest! {
         // Past the box: declined.
         let beyond = Ray::new(max + Vec3::ONE, Vec3::NEG_Y, 0.5);
         prop_assert!(patch.cast_rays_down(&[beyond.origin], 0.5, &mut from_patch).is_none());
+    }
+
+    /// A region walked to its end answers the gathers and transition profiles inside it from
+    /// the leaves it met, and those outside from the tree: through `Walked`, every answer is
+    /// the terrain's own (the same triangles, times and ties).
+    #[test]
+    fn a_walked_region_answers_as_its_terrain(mesh in prop_oneof![rough_heightfield(), triangle_soup()], corner in prop::array::uniform3(-0.5f32..1.5), size in prop::array::uniform3(0.1f32..2.5), boxes in prop::collection::vec((prop::array::uniform3(0.0f32..=1.0), prop::array::uniform3(0.0f32..=1.0), 0.01f32..0.3, -3.2f32..3.2, 1usize..=32, 0.0f32..=1.0), 1..6)) {
+        let (bvh, _) = terrains(&mesh);
+        let (min, max) = (Vec3::from_array(corner), Vec3::from_array(corner) + Vec3::from_array(size));
+        let mut region = RegionPrefetch::new(min, max);
+        while bvh.prefetch_step(&mut region) {}
+        prop_assert!(region.is_done());
+        let walked = Walked { terrain: &bvh, region: Some(&region) };
+        let span = max - min;
+        for &(a, b, h, yaw, count, last) in &boxes {
+            // Two points in the region, a box size; the profile between them and a gather box
+            // about the second, both within the region when they fit in it.
+            let (a, b) = (min + Vec3::from_array(a) * span, min + Vec3::from_array(b) * span);
+            let half = Vec3::new(h, h * 0.5, h * 1.5);
+            let r = (half.x * half.x + half.z * half.z).sqrt() + 1e-3;
+            let fall = (a.y.min(b.y) - min.y).max(0.0) * last;
+            let query = ProfileQuery {
+                start: a + Vec3::Y * half.y,
+                end: b + Vec3::Y * half.y,
+                count,
+                half_extents: half,
+                yaw,
+                max_distance: fall,
+                max_distance_last: fall * last,
+            };
+            let mut got = [None; 32];
+            walked.profile_times(&query, &mut got).unwrap();
+            let mut want = [None; 32];
+            bvh.profile_times(&query, &mut want).unwrap();
+            prop_assert_eq!(got, want, "{:?}", query);
+            let (glo, ghi) = (b - Vec3::new(h, 2.0 * h, h), b + Vec3::new(h, 2.0 * h, h));
+            let (mut from_walk, mut from_tree) = (TrianglePatch::new(), TrianglePatch::new());
+            let ok = walked.gather(glo, ghi, &mut from_walk);
+            prop_assert_eq!(ok, bvh.gather(glo, ghi, &mut from_tree));
+            prop_assert_eq!(from_walk.len(), from_tree.len());
+            // The same triangles, in the same order: every query the two answer is the same.
+            let down = BoxSweep::vertical(b + Vec3::Y * h, Vec3::splat(h * 0.5), yaw, h);
+            prop_assert_eq!(from_walk.sweep_box(&down).map(Result::unwrap), from_tree.sweep_box(&down).map(Result::unwrap));
+            // A whole walk (one that met no more leaves than it keeps) covers just what lies
+            // inside its box: the profile's and the gather's bounds when they fit.
+            let whole = region.covers(min, max);
+            let inside = |lo: Vec3, hi: Vec3| lo.cmpge(min).all() && hi.cmple(max).all();
+            let bounds = (a.min(b) - Vec3::new(r, fall, r), a.max(b) + Vec3::new(r, 2.0 * half.y, r));
+            prop_assert_eq!(region.covers(bounds.0, bounds.1), whole && inside(bounds.0, bounds.1));
+            prop_assert_eq!(region.covers(glo, ghi), whole && inside(glo, ghi));
+        }
+        prop_assert!(!region.covers(min - Vec3::splat(0.01), max));
     }
 
     /// Clipping (vertical path) and separating axes (the same sweep seen in a rotated world) are

@@ -9,7 +9,7 @@ use glam::Vec3;
 use super::solver::LiftHint;
 use super::{FootIk, FrameInput, SolveError};
 use crate::config::PredictConfig;
-use crate::terrain::{RegionPrefetch, Terrain};
+use crate::terrain::{RegionPrefetch, Terrain, Walked};
 
 /// How many solvers ahead of the one updated [`CrowdUpdate`] hints the next one's state into
 /// cache ([`FootIk::prefetch`]).
@@ -20,16 +20,19 @@ pub const STATE_AHEAD: usize = 3;
 /// levels arrive by the lift-off.
 pub const TERRAIN_AHEAD: usize = 16;
 
-/// Most terrain regions loading at once; a hint past them is dropped.
+/// Most terrain regions loading, or loaded and waiting for their update, at once; a hint past
+/// them is dropped.
 const IN_FLIGHT: usize = 8;
 
 /// A frame of every solver of a crowd, in one loop that loads ahead what the updates will read:
 /// each solver's state [`STATE_AHEAD`] solvers before it, and for each lift-off the frame before
 /// hinted ([`FootIk::update_hinted`]) its debug record and its terrain from [`TERRAIN_AHEAD`]
 /// solvers before it, the terrain a level of its tree a solver ([`Terrain::prefetch_step`]).
-/// The updates are exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their
-/// memory arrives sooner. Keep the solvers in the same order from frame to frame: the hints are
-/// by position.
+/// A walk that has ended by its solver's update is handed to it ([`Walked`]): the lift-off's
+/// landing and transition points read the leaves the walk met instead of the tree. The updates
+/// are exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their memory arrives
+/// sooner and their terrain is searched less. Keep the solvers in the same order from frame to
+/// frame: the hints are by position.
 ///
 /// It keeps one hint per solver; after the first frame (or a change in the crowd's size) a
 /// frame allocates nothing.
@@ -56,9 +59,14 @@ const IN_FLIGHT: usize = 8;
 pub struct CrowdUpdate {
     /// Each solver's hint from its last update: where its next lift-off reads the terrain.
     hints: Vec<Option<LiftHint>>,
-    /// The regions loading, the first `loading_len` of them.
+    /// The regions loading or loaded, the first `loading_len` of them, and the solver each is
+    /// for (each kept until that solver's update).
     loading: [RegionPrefetch; IN_FLIGHT],
+    owners: [usize; IN_FLIGHT],
     loading_len: usize,
+    /// Updates handed a walk that covered their terrain, and all updates handed one.
+    walks_used: u64,
+    walks_handed: u64,
 }
 
 impl Default for CrowdUpdate {
@@ -74,8 +82,20 @@ impl CrowdUpdate {
         Self {
             hints: Vec::new(),
             loading: core::array::from_fn(|_| RegionPrefetch::new(Vec3::ZERO, Vec3::ZERO)),
+            owners: [0; IN_FLIGHT],
             loading_len: 0,
+            walks_used: 0,
+            walks_handed: 0,
         }
+    }
+
+    /// Updates so far that were handed their lift-off's walked region: `(handed, walked to its
+    /// end and complete)`. The second is how many lift-offs could read the walk's leaves; the
+    /// rest searched the tree (a walk not ended by its solver's turn, or one that met too many
+    /// nodes).
+    #[must_use]
+    pub fn walks(&self) -> (u64, u64) {
+        (self.walks_handed, self.walks_used)
     }
 
     /// Updates `solvers[i]` with `input(i)`, in order, for every `i`. A solver whose update
@@ -108,17 +128,15 @@ impl CrowdUpdate {
         }
         let mut first: Option<(usize, SolveError)> = None;
         let mut failed = 0;
+        // Every region of the last frame went to its update.
+        self.loading_len = 0;
         for i in 0..solvers.len() {
             if let Some(ahead) = solvers.get(i + STATE_AHEAD) {
                 ahead.prefetch();
             }
-            let mut k = 0;
-            while k < self.loading_len {
-                if terrain.prefetch_step(&mut self.loading[k]) {
-                    k += 1;
-                } else {
-                    self.loading_len -= 1;
-                    self.loading.swap(k, self.loading_len);
+            for region in &mut self.loading[..self.loading_len] {
+                if !region.is_done() {
+                    terrain.prefetch_step(region);
                 }
             }
             if let Some(&Some(LiftHint {
@@ -129,12 +147,27 @@ impl CrowdUpdate {
             {
                 solvers[i + TERRAIN_AHEAD].prefetch_debug(feet);
                 let region = &mut self.loading[self.loading_len];
-                *region = RegionPrefetch::new(min, max);
-                if terrain.prefetch_step(region) {
-                    self.loading_len += 1;
-                }
+                region.restart(min, max);
+                terrain.prefetch_step(region);
+                self.owners[self.loading_len] = i + TERRAIN_AHEAD;
+                self.loading_len += 1;
             }
-            match solvers[i].update_hinted_checked(&input(i), terrain, config) {
+            // This solver's region, if it has one: handed to its update, then let go.
+            let mine = self.owners[..self.loading_len].iter().position(|&o| o == i);
+            let walked = Walked {
+                terrain,
+                region: mine.map(|k| &self.loading[k]),
+            };
+            let result = solvers[i].update_hinted_checked(&input(i), &walked, config);
+            if let Some(k) = mine {
+                self.walks_handed += 1;
+                let r = &self.loading[k];
+                self.walks_used += u64::from(r.covers(r.min(), r.max()));
+                self.loading_len -= 1;
+                self.loading.swap(k, self.loading_len);
+                self.owners.swap(k, self.loading_len);
+            }
+            match result {
                 Ok(hint) => self.hints[i] = hint,
                 Err(e) => {
                     self.hints[i] = None;

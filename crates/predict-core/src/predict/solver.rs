@@ -532,13 +532,15 @@ impl FootIk {
     /// As [`update`](Self::update), and where the next frame's update will read the terrain:
     /// when a foot is due to lift off within the next frame (another `dt` of the blend's leading
     /// clip; none on a first frame or with `dt` 0), a box around its path from the planted
-    /// ankle to about where it lands (one stride on at the root's velocity; the foot box's half
-    /// width and 4 cm about it, the landing sweep's reach above and below). A crowd hands it to
-    /// [`Terrain::prefetch_step`](crate::terrain::Terrain::prefetch_step) a few characters
-    /// before that update ([`CrowdUpdate`](crate::predict::CrowdUpdate) does), so that the
-    /// lift-off finds its terrain in cache. A hint only: turning, a blend or a changing `dt` can
-    /// move the lift-off out of it, which costs nothing but the wasted loads. The same frame as
-    /// `update` otherwise (the same output, bit for bit).
+    /// foot box to about where it lands (one stride on at the root's velocity; the foot box's
+    /// bounds and 4 cm about it, the landing's reach below and the transition boxes' above). A
+    /// crowd hands it to [`Terrain::prefetch_step`](crate::terrain::Terrain::prefetch_step) a
+    /// few characters before that update ([`CrowdUpdate`](crate::predict::CrowdUpdate) does),
+    /// so that the lift-off finds its terrain in cache, and hands the walk to the update
+    /// ([`Walked`](crate::terrain::Walked)), whose searches inside it then read the leaves it
+    /// met. A hint only: turning, a blend or a changing `dt` can move the lift-off out of it,
+    /// which costs nothing but the wasted loads (the searches outside it walk the tree). The
+    /// same frame as `update` otherwise (the same output, bit for bit).
     ///
     /// # Errors
     /// As [`update`](Self::update).
@@ -867,12 +869,17 @@ impl FootIk {
         let leader = group.leader();
         let phases = &input.clips.get(leader)?.phases;
         let velocity = Vec3::new(input.root_velocity.x, 0.0, input.root_velocity.z);
-        let half = config.foot_box_trace_half_size;
-        // The foot box's half width and a few centimetres about the path (wider loads more
-        // than the lift-off reads: in the crowd benchmark 0.24 m gained less than half of what
-        // 0.1 m does), and the landing sweep's reach above and below.
-        let r = half.z + 0.04;
-        let grow = Vec3::new(r, config.vertical_trace_height + 0.3, r);
+        let half = super::landing::foot_box_half_extents(config);
+        // The lift-off's searches, so that a walk of this box covers them: its transition
+        // boxes and its landing's gather lie along the path between foot-box centres (midway
+        // from ankle to toe), each box's bounds about it, a few centimetres more for the guess
+        // of the landing; below, the landing gather's reach (its sweep's start `vth` above the
+        // sole, four `vth` down), above, the sweep's start or the transition boxes' top.
+        let vth = config.vertical_trace_height;
+        let (down, up) = (
+            3.0 * vth + config.foot_height_modify + 0.1,
+            vth.max(config.transition_height_threshold + 0.02) + 2.0 * half.y + 0.1,
+        );
         let mut region: Option<LiftHint> = None;
         for (f, foot) in self.feet[..self.count].iter().enumerate() {
             if foot.in_swing || !phases.lifts_within(f, times[leader], input.dt) {
@@ -881,9 +888,20 @@ impl FootIk {
             // In a steady gait a foot lands one stride on from where it lifted: the root's
             // travel over the cycle, shared among the foot's swings.
             let swings = phases.swings(f).len().max(1) as f32;
-            let start = raw[f];
+            let toe = input.root_position + input.root_rotation * input.legs[f].toe;
+            let start = (raw[f] + toe) * 0.5;
             let end = start + velocity * (phases.length() / swings);
-            let (lo, hi) = (start.min(end) - grow, start.max(end) + grow);
+            // The foot box's bounds at the foot's yaw (its length along the foot).
+            let along = glam::Vec2::new(toe.x - raw[f].x, toe.z - raw[f].z)
+                .try_normalize()
+                .unwrap_or(glam::Vec2::Y)
+                .abs();
+            let reach = glam::Vec2::new(
+                along.y * half.x + along.x * half.z,
+                along.x * half.x + along.y * half.z,
+            ) + 0.04;
+            let lo = start.min(end) - Vec3::new(reach.x, down, reach.y);
+            let hi = start.max(end) + Vec3::new(reach.x, up, reach.y);
             region = Some(region.map_or(
                 LiftHint {
                     region: (lo, hi),

@@ -558,43 +558,17 @@ impl Terrain for TriangleTerrain {
     }
 
     fn gather(&self, min: Vec3, max: Vec3, patch: &mut super::TrianglePatch) -> bool {
-        patch.start(min, max);
-        if self.nodes.is_empty() {
-            patch.finish();
-            return true;
-        }
-        let grow = Vec3::splat(1e-4);
-        let (lo, hi) = (min - grow, max + grow);
-        // In SIMD lanes: one mask test, where three pairs of compares would each branch.
-        let (lo, hi) = (Vec3A::from(lo), Vec3A::from(hi));
-        let meets = |a: Vec3, b: Vec3| (Vec3A::from(a).cmple(hi) & Vec3A::from(b).cmpge(lo)).all();
-        let mut stack: Stack<u32> = Stack::new();
-        if meets(self.node(0).min, self.node(0).max) {
-            stack.push(0);
-        }
-        while let Some(i) = stack.pop() {
-            let node = self.node(i);
-            if node.count > 0 {
-                for tri in self.leaf(node) {
-                    let c = self.mesh.triangle(tri);
-                    if meets(c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
-                        && !patch.push(c, tri as u32)
-                    {
-                        patch.abandon();
-                        return false;
-                    }
-                }
-                continue;
-            }
-            for (c, child) in self.children(node).rev() {
-                if meets(child.min, child.max) {
-                    stack.push(c);
-                    self.touch(c);
-                }
-            }
-        }
-        patch.finish();
-        true
+        self.gather_from(None, min, max, patch)
+    }
+
+    fn gather_in(
+        &self,
+        region: &super::RegionPrefetch,
+        min: Vec3,
+        max: Vec3,
+        patch: &mut super::TrianglePatch,
+    ) -> bool {
+        self.gather_from(Some(region), min, max, patch)
     }
 
     fn cast_rays_down(
@@ -730,7 +704,7 @@ impl Terrain for TriangleTerrain {
     ) -> Result<(), TerrainError> {
         query.validate(out.len())?;
         out[..query.count].fill(None);
-        let Some(search) = self.profile_search(query)? else {
+        let Some(search) = self.profile_search::<false>(query, None)? else {
             return Ok(());
         };
         let ProfileSearch {
@@ -800,35 +774,62 @@ impl Terrain for TriangleTerrain {
         if !region.started {
             region.started = true;
             region.len = 0;
+            region.leaf_len = 0;
+            region.complete = true;
             if let Some(root) = self.nodes.first().map(|q| &q.0[0])
                 && region.meets(root.min, root.max)
             {
-                region.frontier[0] = ask(0, root);
+                region.level = 0;
+                region.frontier[0][0] = ask(0, root);
                 region.len = 1;
             }
             return region.len > 0;
         }
-        let mut next = [0u32; super::PREFETCH_FRONTIER];
+        let (now, then) = (region.level & 1, (region.level + 1) & 1);
         let mut len = 0;
-        for &e in &region.frontier[..region.len] {
+        for j in 0..region.len {
+            let e = region.frontier[now][j];
             let node = self.node(e & !LEAF);
             if e & LEAF != 0 {
                 let t = &self.mesh.triangles[self.leaf(node)];
                 corners(t[0]);
                 corners(t[t.len() - 1]);
+                // Named for the queries that the finished walk covers.
+                if region.leaf_len < super::REGION_LEAVES {
+                    region.leaves[region.leaf_len] = e & !LEAF;
+                    region.leaf_len += 1;
+                } else {
+                    region.complete = false;
+                }
                 continue;
             }
             // All four slots: an unused one has empty bounds, which meet no box.
             let base = node.first << 2;
             for (k, child) in self.nodes[node.first as usize].0.iter().enumerate() {
-                if len < next.len() && region.meets(child.min, child.max) {
-                    next[len] = ask(base + k as u32, child);
-                    len += 1;
+                if region.meets(child.min, child.max) {
+                    if len < super::PREFETCH_FRONTIER {
+                        region.frontier[then][len] = ask(base + k as u32, child);
+                        len += 1;
+                    } else {
+                        region.complete = false;
+                    }
                 }
             }
         }
-        region.frontier = next;
+        region.level += 1;
         region.len = len;
+        if len == 0 && region.complete {
+            // The leaves came level by level; the queries read them in the triangles' order
+            // (a gather then pushes its triangles already sorted).
+            let leaves = &mut region.leaves[..region.leaf_len];
+            for i in 1..leaves.len() {
+                let mut j = i;
+                while j > 0 && self.node(leaves[j - 1]).first > self.node(leaves[j]).first {
+                    leaves.swap(j - 1, j);
+                    j -= 1;
+                }
+            }
+        }
         len > 0
     }
 
@@ -837,9 +838,98 @@ impl Terrain for TriangleTerrain {
         query: &ProfileQuery,
         out: &mut [Option<ProfileHit>],
     ) -> Result<(), TerrainError> {
+        self.profile_times_from::<false>(None, query, out)
+    }
+
+    fn profile_times_in(
+        &self,
+        region: &super::RegionPrefetch,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
+        self.profile_times_from::<true>(Some(region), query, out)
+    }
+}
+
+impl TriangleTerrain {
+    /// [`Terrain::gather`], from `region`'s leaves when its walk covers the box (the same
+    /// triangles the tree gives: a leaf meets the box just when all its ancestors and it do).
+    fn gather_from(
+        &self,
+        region: Option<&super::RegionPrefetch>,
+        min: Vec3,
+        max: Vec3,
+        patch: &mut super::TrianglePatch,
+    ) -> bool {
+        patch.start(min, max);
+        if self.nodes.is_empty() {
+            patch.finish();
+            return true;
+        }
+        let grow = Vec3::splat(1e-4);
+        let (lo, hi) = (min - grow, max + grow);
+        let leaves = region.filter(|r| r.covers(lo, hi)).map(|r| r.leaves());
+        // In SIMD lanes: one mask test, where three pairs of compares would each branch.
+        let (lo, hi) = (Vec3A::from(lo), Vec3A::from(hi));
+        let meets = |a: Vec3, b: Vec3| (Vec3A::from(a).cmple(hi) & Vec3A::from(b).cmpge(lo)).all();
+        // A leaf's triangles that meet the box, into the patch: `false` when it is full.
+        let mut take = |node: &Node| {
+            for tri in self.leaf(node) {
+                let c = self.mesh.triangle(tri);
+                if meets(c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+                    && !patch.push(c, tri as u32)
+                {
+                    return false;
+                }
+            }
+            true
+        };
+        if let Some(leaves) = leaves {
+            for &i in leaves {
+                let node = self.node(i);
+                if meets(node.min, node.max) && !take(node) {
+                    patch.abandon();
+                    return false;
+                }
+            }
+            patch.finish();
+            return true;
+        }
+        let mut stack: Stack<u32> = Stack::new();
+        if meets(self.node(0).min, self.node(0).max) {
+            stack.push(0);
+        }
+        while let Some(i) = stack.pop() {
+            let node = self.node(i);
+            if node.count > 0 {
+                if !take(node) {
+                    patch.abandon();
+                    return false;
+                }
+                continue;
+            }
+            for (c, child) in self.children(node).rev() {
+                if meets(child.min, child.max) {
+                    stack.push(c);
+                    self.touch(c);
+                }
+            }
+        }
+        patch.finish();
+        true
+    }
+
+    /// [`Terrain::profile_times`]; with `MAY_LIST`, from `region`'s leaves when its walk covers
+    /// the query.
+    fn profile_times_from<const MAY_LIST: bool>(
+        &self,
+        region: Option<&super::RegionPrefetch>,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
         query.validate(out.len())?;
         out[..query.count].fill(None);
-        let Some(search) = self.profile_search(query)? else {
+        let Some(search) = self.profile_search::<MAY_LIST>(query, region)? else {
             return Ok(());
         };
         for (o, b) in out.iter_mut().zip(&search.best).take(query.count) {
@@ -907,7 +997,11 @@ impl TriangleTerrain {
     /// The profile's search for every box's first contact, by time of impact alone (`None` for
     /// an empty terrain or no boxes). `query` is validated already.
     #[inline]
-    fn profile_search(&self, query: &ProfileQuery) -> Result<Option<ProfileSearch>, TerrainError> {
+    fn profile_search<const MAY_LIST: bool>(
+        &self,
+        query: &ProfileQuery,
+        region: Option<&super::RegionPrefetch>,
+    ) -> Result<Option<ProfileSearch>, TerrainError> {
         let n = query.count;
         if self.nodes.is_empty() || n == 0 {
             return Ok(None);
@@ -998,12 +1092,40 @@ impl TriangleTerrain {
             let (cw, ew) = (c.x * az.x + c.z * az.z, e.x * az.x.abs() + e.z * az.z.abs());
             cu - eu <= lx.1 && cu + eu >= lx.0 && cw - ew <= lz.1 && cw + ew >= lz.0
         };
+        // A walk that covers every node `visit` can pass (the boxes' union, from the first
+        // floor to their top) met every leaf the traversal would reach: those leaves, each
+        // visited as the traversal would have it when popped, instead of the tree.
+        let leaves = if MAY_LIST {
+            let (lo, hi) = (
+                Vec3::new(umin.x, floor - 1e-4, umin.z),
+                Vec3::new(umax.x, top + 1e-4, umax.z),
+            );
+            region.filter(|r| r.covers(lo, hi)).map(|r| r.leaves())
+        } else {
+            None
+        };
+        let mut listed = 0;
         let mut stack: Stack<u32> = Stack::new();
-        if visit(self.node(0), floor) {
+        if leaves.is_none() && visit(self.node(0), floor) {
             stack.push(0);
         }
-        while let Some(i) = stack.pop() {
-            let node = self.node(i);
+        loop {
+            let node = if let Some(leaves) = leaves {
+                let Some(&i) = leaves.get(listed) else {
+                    break;
+                };
+                listed += 1;
+                let node = self.node(i);
+                if !visit(node, floor) {
+                    continue;
+                }
+                node
+            } else {
+                let Some(i) = stack.pop() else {
+                    break;
+                };
+                self.node(i)
+            };
             if node.max.y < floor - 1e-4 {
                 continue; // the floor rose since this node was pushed
             }

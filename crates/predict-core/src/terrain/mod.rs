@@ -71,7 +71,7 @@ pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
 pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
 pub use patch::{PATCH_TRIANGLES, TrianglePatch};
-pub use prefetch::{PREFETCH_FRONTIER, RegionPrefetch};
+pub use prefetch::{PREFETCH_FRONTIER, REGION_LEAVES, RegionPrefetch, Walked};
 pub use query::{
     BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, RayHit,
     SweepHit,
@@ -151,6 +151,37 @@ pub trait Terrain {
     fn prefetch_step(&self, region: &mut RegionPrefetch) -> bool {
         region.finish();
         false
+    }
+
+    /// [`gather`](Self::gather), where `region` is a walk of this terrain
+    /// ([`prefetch_step`](Self::prefetch_step)) that may cover the box: a terrain that knows
+    /// the leaves its walk met may read them instead of its tree. The same patch either way;
+    /// the default ignores `region`.
+    fn gather_in(
+        &self,
+        region: &RegionPrefetch,
+        min: Vec3,
+        max: Vec3,
+        patch: &mut TrianglePatch,
+    ) -> bool {
+        let _ = region;
+        self.gather(min, max, patch)
+    }
+
+    /// [`profile_times`](Self::profile_times), where `region` is a walk of this terrain that
+    /// may cover the query, as [`gather_in`](Self::gather_in). The same hits either way; the
+    /// default ignores `region`.
+    ///
+    /// # Errors
+    /// As [`profile`](Self::profile).
+    fn profile_times_in(
+        &self,
+        region: &RegionPrefetch,
+        query: &ProfileQuery,
+        out: &mut [Option<ProfileHit>],
+    ) -> Result<(), TerrainError> {
+        let _ = region;
+        self.profile_times(query, out)
     }
 
     /// As [`profile`](Self::profile), with each hit's time of impact, status and triangle only:
