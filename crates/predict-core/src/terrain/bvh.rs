@@ -818,18 +818,6 @@ impl Terrain for TriangleTerrain {
         }
         region.level += 1;
         region.len = len;
-        if len == 0 && region.complete {
-            // The leaves came level by level; the queries read them in the triangles' order
-            // (a gather then pushes its triangles already sorted).
-            let leaves = &mut region.leaves[..region.leaf_len];
-            for i in 1..leaves.len() {
-                let mut j = i;
-                while j > 0 && self.node(leaves[j - 1]).first > self.node(leaves[j]).first {
-                    leaves.swap(j - 1, j);
-                    j -= 1;
-                }
-            }
-        }
         len > 0
     }
 
@@ -884,10 +872,35 @@ impl TriangleTerrain {
             }
             true
         };
-        if let Some(leaves) = leaves {
-            for &i in leaves {
+        // The walk met its leaves level by level: those that meet the box, put in the
+        // triangles' order, so that the patch is filled in its own (more than it holds
+        // triangles go to the tree).
+        let mut met = [(0u32, 0u32); super::patch::PATCH_TRIANGLES];
+        let mut n = 0;
+        let leaves = leaves.filter(|leaves| {
+            for &i in *leaves {
                 let node = self.node(i);
-                if meets(node.min, node.max) && !take(node) {
+                if meets(node.min, node.max) {
+                    if n == met.len() {
+                        return false;
+                    }
+                    met[n] = (node.first, i);
+                    n += 1;
+                }
+            }
+            true
+        });
+        if leaves.is_some() {
+            let met = &mut met[..n];
+            for k in 1..met.len() {
+                let mut j = k;
+                while j > 0 && met[j - 1].0 > met[j].0 {
+                    met.swap(j - 1, j);
+                    j -= 1;
+                }
+            }
+            for &(_, i) in &*met {
+                if !take(self.node(i)) {
                     patch.abandon();
                     return false;
                 }

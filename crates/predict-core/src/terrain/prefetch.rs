@@ -61,8 +61,7 @@ pub struct RegionPrefetch {
     pub(crate) level: usize,
     pub(crate) len: usize,
     pub(crate) started: bool,
-    /// The leaves met so far (a terrain's own indices), in order of their first triangle
-    /// once the walk ends complete.
+    /// The leaves met so far (a terrain's own indices), level by level.
     pub(crate) leaves: [u32; REGION_LEAVES],
     pub(crate) leaf_len: usize,
     /// Whether no node meeting the box was dropped (a frontier or the leaf list full).
