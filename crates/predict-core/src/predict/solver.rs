@@ -567,12 +567,30 @@ impl FootIk {
 
     /// The frame of [`update`](Self::update); with `HINT`, the hint of
     /// [`update_hinted`](Self::update_hinted) too; with `CHECKED`, `config` known valid.
+    #[inline]
     fn solve<T: Terrain + ?Sized, const HINT: bool, const CHECKED: bool>(
         &mut self,
         input: &FrameInput<'_>,
         terrain: &T,
         config: &PredictConfig,
     ) -> Result<Option<LiftHint>, SolveError> {
+        // One clip (no blend) is the common frame: made with the clip count a constant, its
+        // per-clip loops are one step each. The same arithmetic either way.
+        if input.clips.len() == 1 {
+            self.solve_clips::<T, HINT, CHECKED, true>(input, terrain, config)
+        } else {
+            self.solve_clips::<T, HINT, CHECKED, false>(input, terrain, config)
+        }
+    }
+
+    /// [`solve`](Self::solve); with `ONE`, `input` has one clip.
+    fn solve_clips<T: Terrain + ?Sized, const HINT: bool, const CHECKED: bool, const ONE: bool>(
+        &mut self,
+        input: &FrameInput<'_>,
+        terrain: &T,
+        config: &PredictConfig,
+    ) -> Result<Option<LiftHint>, SolveError> {
+        let clips: &[&Clip] = if ONE { &input.clips[..1] } else { input.clips };
         self.warm();
         if !CHECKED {
             config.validate()?;
@@ -586,7 +604,7 @@ impl FootIk {
             });
         }
         let mut lengths = [0.0f32; MAX_BLEND_CLIPS];
-        for (i, c) in input.clips.iter().enumerate().take(MAX_BLEND_CLIPS) {
+        for (i, c) in clips.iter().enumerate().take(MAX_BLEND_CLIPS) {
             if c.foot_count() != n {
                 return Err(SolveError::FootCount {
                     clip: i,
@@ -596,11 +614,9 @@ impl FootIk {
             }
             lengths[i] = c.length();
         }
-        let group = SyncGroup::new(
-            &lengths[..input.clips.len().min(MAX_BLEND_CLIPS)],
-            input.weights,
-        )?;
-        let clip_count = group.len();
+        let group = SyncGroup::new(&lengths[..clips.len().min(MAX_BLEND_CLIPS)], input.weights)?;
+        // A constant with one clip.
+        let clip_count = if ONE { 1 } else { group.len() };
         // Each clip's time (each foot's remaining swing in every clip's own time follows, foot
         // by foot).
         let times: PerClip = match input.times {
@@ -612,7 +628,7 @@ impl FootIk {
                     });
                 }
                 let mut wrapped = [0.0f32; MAX_BLEND_CLIPS];
-                for (i, c) in input.clips.iter().enumerate() {
+                for (i, c) in clips.iter().enumerate() {
                     wrapped[i] = c.phases.wrap_time(t[i]);
                 }
                 group.per_clip(&wrapped[..clip_count])
@@ -651,7 +667,7 @@ impl FootIk {
             let unmixed;
             let remaining: &[f32] = match input.times {
                 ClipTimes::PerClip(_) => {
-                    for (i, c) in input.clips.iter().enumerate() {
+                    for (i, c) in clips.iter().enumerate() {
                         own[i] = c.phases.remaining_swing(f, times[i]);
                     }
                     &own[..clip_count]
