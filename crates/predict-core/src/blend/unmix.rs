@@ -48,6 +48,7 @@ impl SyncGroup {
     /// # Errors
     /// [`BlendError`] for no clips, too many, mismatched counts, a length that is not positive
     /// and finite, a negative or non-finite weight, or weights that are all zero.
+    #[inline]
     pub fn new(lengths: &[f32], weights: &[f32]) -> Result<Self, BlendError> {
         if lengths.len() != weights.len() {
             return Err(BlendError::CountMismatch {
