@@ -884,6 +884,30 @@ impl FootIk {
         }
         let leader = group.leader();
         let phases = &input.clips.get(leader)?.phases;
+        // Most frames no foot is due: the box's set-up only for those that are.
+        let mut lifting = 0u8;
+        for (f, foot) in self.feet[..self.count].iter().enumerate() {
+            if !foot.in_swing && phases.lifts_within(f, times[leader], input.dt) {
+                lifting |= 1 << f;
+            }
+        }
+        if lifting == 0 {
+            return None;
+        }
+        self.lift_region(input, phases, lifting, raw, config)
+    }
+
+    /// [`next_lift_region`](Self::next_lift_region)'s box for the feet of `lifting` (bit `f`
+    /// for foot `f`).
+    #[inline(never)]
+    fn lift_region(
+        &self,
+        input: &FrameInput<'_>,
+        phases: &crate::phase::PhaseCurves,
+        lifting: u8,
+        raw: &[Vec3; MAX_FEET],
+        config: &PredictConfig,
+    ) -> Option<LiftHint> {
         let velocity = Vec3::new(input.root_velocity.x, 0.0, input.root_velocity.z);
         let half = super::landing::foot_box_half_extents(config);
         // The lift-off's searches, so that a walk of this box covers them: its transition
@@ -897,8 +921,8 @@ impl FootIk {
             vth.max(config.transition_height_threshold + 0.02) + 2.0 * half.y + 0.1,
         );
         let mut region: Option<LiftHint> = None;
-        for (f, foot) in self.feet[..self.count].iter().enumerate() {
-            if foot.in_swing || !phases.lifts_within(f, times[leader], input.dt) {
+        for f in 0..self.count.min(MAX_FEET) {
+            if lifting & (1 << f) == 0 {
                 continue;
             }
             // In a steady gait a foot lands one stride on from where it lifted: the root's
