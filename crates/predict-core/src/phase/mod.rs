@@ -299,6 +299,9 @@ impl PhaseCurves {
                 duration: s.duration,
             })
         };
+        if self.looping && swings.len() == 1 {
+            return check(0); // the one swing a looping cycle has, wherever `t` falls
+        }
         let after = swings.partition_point(|s| s.lift_off <= t);
         // The latest swing that lifted at or before `t`, else (looping) the last one wrapping.
         let candidate = if after > 0 {
