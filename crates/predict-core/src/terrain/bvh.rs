@@ -861,12 +861,12 @@ impl TriangleTerrain {
         let (lo, hi) = (Vec3A::from(lo), Vec3A::from(hi));
         let meets = |a: Vec3, b: Vec3| (Vec3A::from(a).cmple(hi) & Vec3A::from(b).cmpge(lo)).all();
         // A leaf's triangles that meet the box, into the patch: `false` when it is full.
+        // (Kept by a count, not a branch: which triangles meet is data no predictor has seen.)
         let mut take = |node: &Node| {
             for tri in self.leaf(node) {
                 let c = self.mesh.triangle(tri);
-                if meets(c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
-                    && !patch.push(c, tri as u32)
-                {
+                let keep = meets(c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]));
+                if !patch.push_if(keep, c, tri as u32) {
                     return false;
                 }
             }
@@ -880,13 +880,15 @@ impl TriangleTerrain {
         let leaves = leaves.filter(|leaves| {
             for &i in *leaves {
                 let node = self.node(i);
-                if meets(node.min, node.max) {
-                    if n == met.len() {
+                let keep = meets(node.min, node.max);
+                if n == met.len() {
+                    if keep {
                         return false;
                     }
-                    met[n] = (node.first, i);
-                    n += 1;
+                    continue;
                 }
+                met[n] = (node.first, i);
+                n += usize::from(keep);
             }
             true
         });

@@ -74,14 +74,16 @@ impl TrianglePatch {
         self.start(Vec3::INFINITY, Vec3::NEG_INFINITY);
     }
 
-    /// Adds triangle `index` of the terrain; `false` when the patch is full.
-    pub(crate) fn push(&mut self, corners: [Vec3; 3], index: u32) -> bool {
+    /// Adds triangle `index` of the terrain when `keep`, without a branch on it (the slot past
+    /// the last is written either way); `false` only when `keep` and the patch is full.
+    #[inline]
+    pub(crate) fn push_if(&mut self, keep: bool, corners: [Vec3; 3], index: u32) -> bool {
         if self.len == PATCH_TRIANGLES {
-            return false;
+            return !keep;
         }
         self.corners[self.len] = corners;
         self.index[self.len] = index;
-        self.len += 1;
+        self.len += usize::from(keep);
         true
     }
 
