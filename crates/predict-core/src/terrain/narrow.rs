@@ -119,18 +119,19 @@ pub(crate) fn face_normal(t: &Tri) -> Vec3 {
 fn footprint_bounds(t: &Tri, half: Vec3, max_distance: f32) -> Option<(Vec3, Vec3)> {
     let lo = t[0].min(t[1]).min(t[2]);
     let hi = t[0].max(t[1]).max(t[2]);
-    let missed = lo.x > half.x
-        || hi.x < -half.x
-        || lo.z > half.z
-        || hi.z < -half.z
-        || -half.y - hi.y > max_distance;
+    // Every test worked out, then one branch: which pass is data no predictor has seen.
+    let missed = (lo.x > half.x)
+        | (hi.x < -half.x)
+        | (lo.z > half.z)
+        | (hi.z < -half.z)
+        | (-half.y - hi.y > max_distance);
     (!missed).then_some((lo, hi))
 }
 
-/// Whether bounds `lo..hi` lie wholly over the footprint.
+/// Whether bounds `lo..hi` lie wholly over the footprint (one branch for the four tests).
 #[inline]
 fn over_footprint(lo: Vec3, hi: Vec3, half: Vec3) -> bool {
-    lo.x >= -half.x && hi.x <= half.x && lo.z >= -half.z && hi.z <= half.z
+    (lo.x >= -half.x) & (hi.x <= half.x) & (lo.z >= -half.z) & (hi.z <= half.z)
 }
 
 /// Vertical sweep of a yaw-rotated box straight down (−Y), exact: the heights of the triangle
