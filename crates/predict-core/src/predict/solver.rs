@@ -921,6 +921,7 @@ impl FootIk {
             vth.max(config.transition_height_threshold + 0.02) + 2.0 * half.y + 0.1,
         );
         let mut region: Option<LiftHint> = None;
+        #[allow(clippy::needless_range_loop)] // indexes `raw` and the input's legs together
         for f in 0..self.count.min(MAX_FEET) {
             if lifting & (1 << f) == 0 {
                 continue;
