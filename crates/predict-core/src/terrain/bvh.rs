@@ -785,37 +785,51 @@ impl Terrain for TriangleTerrain {
             }
             return region.len > 0;
         }
-        let (now, then) = (region.level & 1, (region.level + 1) & 1);
+        // The box and counts in registers: the frontier's stores could otherwise be any of them.
+        let (lo, hi) = (Vec3A::from(region.min), Vec3A::from(region.max));
+        let meets = |a: Vec3, b: Vec3| (Vec3A::from(a).cmple(hi) & Vec3A::from(b).cmpge(lo)).all();
+        let (mut leaf_len, mut complete) = (region.leaf_len, region.complete);
+        // The level the last step asked for, and the one this step fills.
+        let [frontier, next] = match region.level & 1 {
+            0 => {
+                let [a, b] = &mut region.frontier;
+                [a, b]
+            }
+            _ => {
+                let [a, b] = &mut region.frontier;
+                [b, a]
+            }
+        };
         let mut len = 0;
-        for j in 0..region.len {
-            let e = region.frontier[now][j];
+        for &e in &frontier[..region.len] {
             let node = self.node(e & !LEAF);
             if e & LEAF != 0 {
                 let t = &self.mesh.triangles[self.leaf(node)];
                 corners(t[0]);
                 corners(t[t.len() - 1]);
                 // Named for the queries that the finished walk covers.
-                if region.leaf_len < super::REGION_LEAVES {
-                    region.leaves[region.leaf_len] = e & !LEAF;
-                    region.leaf_len += 1;
+                if leaf_len < super::REGION_LEAVES {
+                    region.leaves[leaf_len] = e & !LEAF;
+                    leaf_len += 1;
                 } else {
-                    region.complete = false;
+                    complete = false;
                 }
                 continue;
             }
             // All four slots: an unused one has empty bounds, which meet no box.
             let base = node.first << 2;
             for (k, child) in self.nodes[node.first as usize].0.iter().enumerate() {
-                if region.meets(child.min, child.max) {
+                if meets(child.min, child.max) {
                     if len < super::PREFETCH_FRONTIER {
-                        region.frontier[then][len] = ask(base + k as u32, child);
+                        next[len] = ask(base + k as u32, child);
                         len += 1;
                     } else {
-                        region.complete = false;
+                        complete = false;
                     }
                 }
             }
         }
+        (region.leaf_len, region.complete) = (leaf_len, complete);
         region.level += 1;
         region.len = len;
         len > 0
