@@ -66,6 +66,32 @@ pub(crate) fn prefetch_ptr<T>(ptr: *const T) {
     let _ = ptr;
 }
 
+/// [`prefetch_ptr`] for the one cache line holding the byte at `ptr`.
+#[inline(always)]
+pub(crate) fn prefetch_line(ptr: *const u8) {
+    #[cfg(all(
+        any(target_arch = "x86_64", target_arch = "x86"),
+        target_feature = "sse"
+    ))]
+    {
+        #[cfg(target_arch = "x86")]
+        use core::arch::x86::{_MM_HINT_T1, _mm_prefetch};
+        #[cfg(target_arch = "x86_64")]
+        use core::arch::x86_64::{_MM_HINT_T1, _mm_prefetch};
+        // SAFETY: as in `prefetch_ptr`: SSE is enabled, and the hint reads no memory the program
+        // sees and cannot fault, whatever the address.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T1>(ptr.cast::<i8>());
+        }
+    }
+    #[cfg(not(all(
+        any(target_arch = "x86_64", target_arch = "x86"),
+        target_feature = "sse"
+    )))]
+    let _ = ptr;
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -760,16 +760,26 @@ impl Terrain for TriangleTerrain {
             }
         };
         // Asks for what visiting node `c` (`node`) reads; its frontier entry.
+        // Without a branch on which (leaf or not is data no predictor has seen): four hints,
+        // a leaf's first and last index triples (each from its first byte to its last) or a
+        // quad's 128 bytes (its first byte, and three more that reach every line it spans).
         let ask = |c: u32, node: &Node| {
-            if node.count > 0 {
-                let first = node.first as usize;
-                crate::cache::prefetch_ptr(triangles.wrapping_add(first));
-                crate::cache::prefetch_ptr(triangles.wrapping_add(first + node.count as usize - 1));
-                c | LEAF
+            let leaf = node.count > 0;
+            let first = node.first as usize;
+            let tri = triangles.wrapping_add(first).cast::<u8>();
+            let last = triangles
+                .wrapping_add(first.wrapping_add(node.count as usize).wrapping_sub(1))
+                .cast::<u8>();
+            let quad = quads.wrapping_add(first).cast::<u8>();
+            let (a, da, b) = if leaf {
+                (tri, 11, last)
             } else {
-                crate::cache::prefetch_ptr(quads.wrapping_add(node.first as usize));
-                c
+                (quad, 63, quad.wrapping_add(116))
+            };
+            for p in [a, a.wrapping_add(da), b, b.wrapping_add(11)] {
+                crate::cache::prefetch_line(p);
             }
+            c | (u32::from(leaf) << 31)
         };
         if !region.started {
             region.started = true;
