@@ -13,7 +13,9 @@ use predict_core::config::PredictConfig;
 use predict_core::phase::MAX_FEET;
 use predict_core::predict::{CrowdUpdate, FootDebug, FootIk, FrameInput, LegPose};
 use predict_core::reactive::{ReactiveConfig, ReactiveFootIk};
-use predict_core::terrain::{MAX_PROFILE_SAMPLES, RegionPrefetch, Terrain, TriangleTerrain};
+use predict_core::terrain::{
+    MAX_PROFILE_SAMPLES, RegionPrefetch, Terrain, TriangleTerrain, Walked,
+};
 
 /// The walk, its terrain, leg poses and inputs, shared with `sweep.rs` and `scripts/ab/main.rs`.
 mod workload {
@@ -567,9 +569,10 @@ fn crowd_split(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, mut t: f32) {
 /// What a crowd's lift-off pays for branches no predictor has learnt (printed, not a criterion
 /// figure): the next frame's lift-offs, each on a clone, with the caches emptied (256 MB
 /// written) before each pass and the lift-off's hinted terrain walked into cache
-/// (`Terrain::prefetch_step` to the end) just before it, then timed: as they are; after the
-/// same profile query ran once on a twin terrain (the same tree in other memory, so that only
-/// the branches' history is shared); after the whole lift-off ran once on the twin.
+/// (`Terrain::prefetch_step` to the end) just before it and handed to it (`Walked`, as
+/// `CrowdUpdate` does), then timed: as they are; after the same profile query ran once on a
+/// twin terrain (the same tree in other memory, so that only the branches' history is shared;
+/// its region walked as well); after the whole lift-off ran once on the twin.
 fn crowd_seen_once(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, t: f32) {
     let CrowdRun {
         paths,
@@ -612,30 +615,43 @@ fn crowd_seen_once(solvers: &mut [FootIk], crowd: &CrowdRun<'_>, t: f32) {
             let mut x = ik.clone();
             let mut region = RegionPrefetch::new(*min, *max);
             while terrain.prefetch_step(&mut region) {}
+            let mut twin_region = RegionPrefetch::new(*min, *max);
+            if variant > 0 {
+                while twin.prefetch_step(&mut twin_region) {}
+            }
             match variant {
                 1 => {
                     let mut out = [None; MAX_PROFILE_SAMPLES];
-                    twin.profile_times(query, &mut out[..query.count]).unwrap();
+                    twin.profile_times_in(&twin_region, query, &mut out[..query.count])
+                        .unwrap();
                     black_box(&out);
                 }
                 2 => {
                     let mut y = ik.clone();
-                    black_box(y.update(&input.input(), &twin, config).unwrap());
+                    let walked = Walked {
+                        terrain: &twin,
+                        region: Some(&twin_region),
+                    };
+                    black_box(y.update(&input.input(), &walked, config).unwrap());
                 }
                 _ => {}
             }
             // Time for the walk's last loads to arrive.
             let wait = Instant::now();
             while wait.elapsed().as_nanos() < 1500 {}
+            let walked = Walked {
+                terrain,
+                region: Some(&region),
+            };
             let start = Instant::now();
-            black_box(x.update(&input.input(), terrain, config).unwrap());
+            black_box(x.update(&input.input(), &walked, config).unwrap());
             times[variant].push(start.elapsed().as_secs_f64() * 1e6);
         }
     }
     black_box(&junk);
     let [walked, profile_seen, seen] = &mut times;
     eprintln!(
-        "crowd: the next frame's {} lift-offs, each with its hinted terrain walked into cache: {:.1} us each; after its profile query ran once on a twin terrain: {:.1} us; after the whole lift-off did: {:.1} us (medians over 10 passes)",
+        "crowd: the next frame's {} lift-offs, each with its hinted terrain walked into cache and handed to it: {:.1} us each; after its profile query ran once on a twin terrain: {:.1} us; after the whole lift-off did: {:.1} us (medians over 10 passes)",
         lifts.len(),
         median(walked),
         median(profile_seen),
