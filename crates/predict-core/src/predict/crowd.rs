@@ -64,7 +64,8 @@ pub struct CrowdUpdate {
     loading: [RegionPrefetch; IN_FLIGHT],
     owners: [usize; IN_FLIGHT],
     loading_len: usize,
-    /// Updates handed a walk that covered their terrain, and all updates handed one.
+    /// Updates handed a walk that ended knowing every leaf it met, and all updates handed one
+    /// ([`walks`](Self::walks)).
     walks_used: u64,
     walks_handed: u64,
 }

@@ -779,7 +779,7 @@ impl Terrain for TriangleTerrain {
             for p in [a, a.wrapping_add(da), b, b.wrapping_add(11)] {
                 crate::cache::prefetch_line(p);
             }
-            c | (u32::from(leaf) << 31)
+            c | (u32::from(leaf) * LEAF)
         };
         if !region.started {
             region.started = true;
