@@ -203,9 +203,20 @@ impl TriangleTerrain {
         Self::from_nodes(nodes, mesh, skipped)
     }
 
+    /// Builds with `obvhs` (PLOC, reinsertion, leaf collapse: its `fast_build` steps).
+    ///
+    /// Values cross into `obvhs` as plain arrays: it accepts glam `>=0.33, <0.35`, and a fresh
+    /// resolution may give it another glam than this crate's, so no glam type of ours is handed
+    /// to it or taken from it. Its steps are called here rather than through its
+    /// `build_bvh2_from_tris` helper, which in debug builds validates the tree recursively and
+    /// overflows the stack on the deep trees of degenerate input (thousands of coincident
+    /// triangles); the tree is the same.
     #[cfg(feature = "obvhs")]
     fn build(mesh: Mesh, skipped: usize) -> Self {
         use obvhs::BvhBuildParams;
+        use obvhs::bvh2::leaf_collapser::collapse;
+        use obvhs::bvh2::reinsertion::ReinsertionOptimizer;
+        use obvhs::ploc::PlocBuilder;
         use obvhs::triangle::Triangle;
 
         if mesh.triangles.is_empty() {
@@ -221,26 +232,41 @@ impl TriangleTerrain {
             .map(|i| {
                 let [a, b, c] = mesh.triangle(i);
                 Triangle {
-                    v0: a.into(),
-                    v1: b.into(),
-                    v2: c.into(),
+                    v0: a.to_array().into(),
+                    v1: b.to_array().into(),
+                    v2: c.to_array().into(),
                 }
             })
             .collect();
         let mut params = BvhBuildParams::fast_build();
         params.max_prims_per_leaf = 8;
-        let bvh = obvhs::bvh2::builder::build_bvh2_from_tris(
+        let mut bvh = PlocBuilder::with_capacity(tris.len()).build(
+            params.ploc_search_distance,
             &tris,
-            params,
-            &mut core::time::Duration::default(),
+            (0..tris.len() as u32).collect(),
+            params.sort_precision,
+            params.search_depth_threshold,
+        );
+        let mut reinsertion = ReinsertionOptimizer::default();
+        reinsertion.run(&mut bvh, params.reinsertion_batch_ratio, None);
+        collapse(
+            &mut bvh,
+            params.max_prims_per_leaf.clamp(1, 255),
+            params.collapse_traversal_cost,
+        );
+        reinsertion.run(
+            &mut bvh,
+            params.reinsertion_batch_ratio
+                * params.post_collapse_reinsertion_batch_ratio_multiplier,
+            None,
         );
         let nodes: Vec<Node> = bvh
             .nodes
             .iter()
             .map(|n| Node {
-                min: Vec3::from(n.aabb.min),
+                min: Vec3::from_array(n.aabb.min.to_array()),
                 first: n.first_index,
-                max: Vec3::from(n.aabb.max),
+                max: Vec3::from_array(n.aabb.max.to_array()),
                 count: n.prim_count,
             })
             .collect();
@@ -374,6 +400,7 @@ impl TriangleTerrain {
     }
 
     /// The same triangles, in the same order, answered by brute force: the test oracle.
+    #[cfg(any(test, feature = "internals"))]
     #[must_use]
     pub fn to_brute_force(&self) -> super::BruteForceTerrain {
         super::BruteForceTerrain::from_mesh(self.mesh.clone())
