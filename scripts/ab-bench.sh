@@ -38,7 +38,7 @@ manifest() {
     printf '[package]\nname = "%s"\nversion = "0.1.0"\nedition = "2024"\n\n' "$2"
     printf '[features]\ndefault = ["std", "obvhs"]\nstd = ["glam/std"]\n'
     printf 'libm = ["dep:libm", "glam/libm"]\nobvhs = ["std", "dep:obvhs"]\n'
-    printf 'serde = []\ngltf = []\n\n[dependencies]\n'
+    printf 'serde = []\ngltf = []\ninternals = []\n\n[dependencies]\n'
     for dep in glam libm obvhs; do
       line="$(grep -E "^$dep = " "$root/Cargo.toml")"
       spec="${line#*= }"

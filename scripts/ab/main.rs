@@ -10,7 +10,7 @@
 //! - `crowdstep`: the same with each walker's input sampled right before its update, as
 //!   `crowd/10k_60hz` does;
 //! - `flock`: the same walkers' solvers in one `Vec<FootIk>`, a `CrowdUpdate` frame a round
-//!   (what `crowd/10k_60hz` times since the fourteenth session);
+//!   (what `crowd/10k_60hz` times);
 //! - `seq`: the lift-offs of the crowd's next frame, each on a clone, one after another (warm
 //!   caches, but branches no predictor has learnt);
 //! - `lift`, `flat`, `stairs`: `predict/lift_event`, `predict/lift_event_without_transitions`
@@ -45,6 +45,22 @@ macro_rules! harness {
 
             const DT: f32 = 1.0 / 60.0;
 
+            /// `FootIk::new`'s result as a solver, whether the revision returns the solver or
+            /// a `Result` of it.
+            trait Made {
+                fn made(self) -> FootIk;
+            }
+            impl Made for FootIk {
+                fn made(self) -> FootIk {
+                    self
+                }
+            }
+            impl<E: std::fmt::Debug> Made for Result<FootIk, E> {
+                fn made(self) -> FootIk {
+                    self.unwrap()
+                }
+            }
+
             struct Walker {
                 ik: FootIk,
                 start: Vec3,
@@ -71,7 +87,7 @@ macro_rules! harness {
                         .map(|i| {
                             let (start, offset) = crowd_walker(i);
                             Walker {
-                                ik: FootIk::new(2),
+                                ik: FootIk::new(2).made(),
                                 start,
                                 offset,
                             }
@@ -293,7 +309,7 @@ macro_rules! harness {
                         root.y = ground(root.x, root.z);
                         (ct, pose(&clip, ct), root)
                     };
-                    let mut before = FootIk::new(2);
+                    let mut before = FootIk::new(2).made();
                     let lift_frame = (CYCLE / DT).ceil() as usize;
                     let clips = [&clip];
                     for k in 0..lift_frame {

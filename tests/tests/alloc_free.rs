@@ -56,7 +56,7 @@ fn foot_ik_update_never_allocates() {
     let terrain = scenes::mixed().terrain().unwrap();
     let config = PredictConfig::default();
     let clips = [&c.walk, &c.run];
-    let mut ik = FootIk::new(2);
+    let mut ik = FootIk::new(2).unwrap();
     // Precompute every frame's input so only the solver runs while counting.
     let frames: Vec<(Vec3, [f32; 2], [LegPose; 2])> = (0..600)
         .map(|k| {
@@ -72,6 +72,7 @@ fn foot_ik_update_never_allocates() {
                     c.walk.ankle_root_space(s, times[0]),
                     c.walk.toe_root_space(s, times[0]),
                 )
+                .foot()
             });
             (Vec3::new(0.0, 0.0, 1.4 * t), times, legs)
         })
@@ -128,13 +129,14 @@ fn a_crowd_frame_allocates_only_the_first_time() {
                             c.walk.ankle_root_space(s, times[0]),
                             c.walk.toe_root_space(s, times[0]),
                         )
+                        .foot()
                     });
                     (Vec3::new(-0.8 + 0.2 * i as f32, 0.0, 1.4 * t), times, legs)
                 })
                 .collect()
         })
         .collect();
-    let mut solvers: Vec<FootIk> = (0..n).map(|_| FootIk::new(2)).collect();
+    let mut solvers: Vec<FootIk> = (0..n).map(|_| FootIk::new(2).unwrap()).collect();
     let mut frame = CrowdUpdate::new();
     let mut counts = Vec::new();
     for (k, inputs) in frames.iter().enumerate() {

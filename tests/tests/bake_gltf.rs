@@ -61,7 +61,7 @@ fn assert_gait(clip: &Clip, feet: usize) {
     }
 }
 
-/// The checks on a baked biped loop: over two cycles the feet's lift-offs alternate; a
+/// What a baked biped loop must hold: over two cycles the feet's lift-offs alternate; a
 /// walking swing takes 30–50 % of its cycle (when `share` is asked); at every detected landing
 /// the heel or toe is within 2 cm (scaled to the leg) of that foot's lowest height.
 fn assert_biped_phases(b: &curve_bake::Baked, share: bool) {

@@ -1,13 +1,22 @@
 //! The compact binary clip format: lossless round trips, smaller than JSON, and every damaged
 //! file refused with a message (never a panic).
 
-use curve_bake::binary::{decode, encode};
 use curve_bake::{BakeOptions, bake_file, read_clip, write_clip};
+use predict_core::clip::Clip;
 use predict_eval::gait::{self, GaitParams, Rig};
 use predict_tests::strategies::proptest_config;
 use proptest::prelude::*;
 
-fn clips() -> Vec<predict_core::clip::Clip> {
+fn encode(clip: &Clip) -> Vec<u8> {
+    clip.to_binary()
+}
+
+/// The decoded clip, or the error's message.
+fn decode(bytes: &[u8]) -> Result<Clip, String> {
+    Clip::from_binary(bytes).map_err(|e| e.to_string())
+}
+
+fn clips() -> Vec<Clip> {
     let rig = Rig::default();
     let mut v = vec![gait::make_idle(&rig)];
     v.extend(gait::make_gait(&rig, &GaitParams::WALK));

@@ -41,6 +41,7 @@ impl Frame {
                 c.walk.ankle_root_space(s, times[0]),
                 c.walk.toe_root_space(s, times[0]),
             )
+            .foot()
         });
         Self {
             root: Vec3::new(w.x, 0.0, w.z0 + 1.4 * t),
@@ -84,7 +85,7 @@ fn a_crowd_frame_is_each_solvers_own_update() {
     let config = PredictConfig::default();
     let clips = [&c.walk];
     let crowd = walkers(30);
-    let mut together: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2)).collect();
+    let mut together: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2).unwrap()).collect();
     let mut alone = together.clone();
     let mut frame = CrowdUpdate::new();
     for k in 0..240 {
@@ -127,8 +128,8 @@ fn a_hint_covers_the_next_frames_lift_off() {
         z0: 0.0,
         offset: 0.31,
     };
-    let mut ik = FootIk::new(2);
-    let mut plain = FootIk::new(2);
+    let mut ik = FootIk::new(2).unwrap();
+    let mut plain = FootIk::new(2).unwrap();
     let mut last_hint: Option<(Vec3, Vec3)> = None;
     let (mut lift_offs, mut covered, mut hints) = (0, 0, 0);
     // 9 s: 12.6 m of the bumps' 14, every landing on the terrain.
@@ -189,7 +190,7 @@ fn no_hint_on_a_first_frame_or_while_standing() {
         z0: 0.0,
         offset: 0.0,
     };
-    let mut ik = FootIk::new(2);
+    let mut ik = FootIk::new(2).unwrap();
     let f = Frame::new(&c, &w, 0);
     assert_eq!(
         ik.update_hinted(&f.input(&clips), &terrain, &config)
@@ -303,7 +304,7 @@ fn a_failed_update_is_reported_and_the_others_still_run() {
     let config = PredictConfig::default();
     let clips = [&c.walk];
     let crowd = walkers(6);
-    let mut solvers: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2)).collect();
+    let mut solvers: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2).unwrap()).collect();
     let mut frame = CrowdUpdate::new();
     let mut frames: Vec<Frame> = crowd.iter().map(|w| Frame::new(&c, w, 0)).collect();
     frames[2].root.x = f32::NAN;
@@ -331,13 +332,14 @@ fn a_bad_configuration_fails_every_update_and_changes_none() {
     };
     let clips = [&c.walk];
     let crowd = walkers(4);
-    let mut solvers: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2)).collect();
+    let mut solvers: Vec<FootIk> = crowd.iter().map(|_| FootIk::new(2).unwrap()).collect();
     let frames: Vec<Frame> = crowd.iter().map(|w| Frame::new(&c, w, 0)).collect();
     let err = CrowdUpdate::new()
         .update(&mut solvers, |i| frames[i].input(&clips), &terrain, &config)
         .unwrap_err();
     // What each solver's own update says.
     let own = FootIk::new(2)
+        .unwrap()
         .update(&frames[0].input(&clips), &terrain, &config)
         .unwrap_err();
     assert_eq!((err.index, err.error, err.failed), (0, own, 4));

@@ -34,7 +34,7 @@ fn walk_frames_with_input(
 ) {
     let c = Character::generated();
     let clips = [&c.walk];
-    let mut ik = FootIk::new(2);
+    let mut ik = FootIk::new(2).unwrap();
     let n = (seconds * fps as f32) as usize;
     for k in 0..n {
         let t = k as f32 / fps as f32;
@@ -46,6 +46,7 @@ fn walk_frames_with_input(
                 c.walk.ankle_root_space(s, times[0]),
                 c.walk.toe_root_space(s, times[0]),
             )
+            .foot()
         });
         let input = FrameInput {
             dt: if k == 0 { 0.0 } else { 1.0 / fps as f32 },
@@ -276,11 +277,14 @@ fn reactive_ik_takes_over_from_the_predictive_targets_last_shown() {
             if let Some(prev) = last.filter(|p| !p.reactive_ran) {
                 let mut expected = ReactiveFootIk::new(2);
                 expected.follow(&prev.predictive);
+                // The solver's own ankle heights (the configuration's, here).
+                let heights = [PredictConfig::default().foot_height_modify; 2];
                 let expected = expected
                     .update(
                         input.dt,
                         input.root_position.y,
                         &raw,
+                        &heights,
                         &terrain,
                         &ReactiveConfig::default(),
                     )
@@ -397,7 +401,7 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         .with_foot_height_modify(0.06)
         .with_foot_box_trace_half_size(Vec3::new(0.03, 0.05, 0.04));
     let clips = [&clip];
-    let mut ik = FootIk::new(4);
+    let mut ik = FootIk::new(4).unwrap();
     let mut plans = [0; 4];
     for k in 0..360 {
         let t = k as f32 / 60.0;
@@ -406,8 +410,6 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
             .map(|f| {
                 let a = clip.ankle_root_space(f, times[0]);
                 LegPose {
-                    hip: Vec3::new(a.x, 0.5, clip.feet[f].ankle_root_space.keys()[0].value.z),
-                    knee: a + Vec3::Y * 0.2,
                     ankle: a,
                     toe: clip.toe_root_space(f, times[0]),
                 }

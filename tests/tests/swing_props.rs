@@ -90,7 +90,7 @@ proptest! {
         let c = Character::generated();
         let config = PredictConfig::default();
         let clips = [&c.walk];
-        let mut ik = FootIk::new(2);
+        let mut ik = FootIk::new(2).unwrap();
         let fps = 60.0;
         let root_at = |t: f32| Vec3::new(0.0, 0.0, 1.4 * t);
         let mut swings = 0;
@@ -99,7 +99,7 @@ proptest! {
         for k in 0..frames {
             let t = k as f32 / fps;
             let times = [t % c.walk.length()];
-            let legs = [0, 1].map(|s| gait::leg_pose(&c.rig, s, c.walk.ankle_root_space(s, times[0]), c.walk.toe_root_space(s, times[0])));
+            let legs = [0, 1].map(|s| gait::leg_pose(&c.rig, s, c.walk.ankle_root_space(s, times[0]), c.walk.toe_root_space(s, times[0])).foot());
             let input = FrameInput {
                 dt: if k == 0 { 0.0 } else { 1.0 / fps }, root_position: root_at(t), root_rotation: Quat::IDENTITY,
                 root_velocity: Vec3::Z * 1.4, yaw_rate: 0.0, clips: &clips, weights: &[1.0],

@@ -667,7 +667,7 @@ fn mean(poses: &[Vec<(Vec3, Quat)>], f: impl Fn(&Pose) -> f32) -> f32 {
 
 /// Writes `clip` to `path` atomically (a temporary file, then a rename), refusing to replace an
 /// existing file unless `force`: the compact binary format when the name ends in `.bin`
-/// ([`crate::binary`]), pretty JSON otherwise.
+/// ([`Clip::to_binary`]), pretty JSON otherwise.
 ///
 /// # Errors
 /// [`BakeError::Exists`] or [`BakeError::Io`].
@@ -678,7 +678,7 @@ pub fn write_clip(clip: &Clip, path: &Path, force: bool) -> Result<(), BakeError
         });
     }
     let bytes = if path.extension().is_some_and(|e| e == "bin") {
-        crate::binary::encode(clip)
+        clip.to_binary()
     } else {
         serde_json::to_vec_pretty(clip).expect("clips serialise")
     };
@@ -705,23 +705,19 @@ pub fn read_clip(path: &Path) -> Result<Clip, BakeError> {
         path: path.to_path_buf(),
         source,
     })?;
-    if crate::binary::is_binary(&bytes) {
-        return crate::binary::decode(&bytes).map_err(|message| BakeError::Phases {
+    if predict_core::clip::binary::is_binary(&bytes) {
+        return Clip::from_binary(&bytes).map_err(|e| BakeError::Phases {
             path: path.to_path_buf(),
-            message,
+            message: e.to_string(),
         });
     }
     let text = String::from_utf8(bytes).map_err(|_| BakeError::Phases {
         path: path.to_path_buf(),
         message: "neither a binary clip nor UTF-8 JSON".into(),
     })?;
-    let clip: Clip = serde_json::from_str(&text).map_err(|e| BakeError::Phases {
+    // Deserialising validates the clip.
+    serde_json::from_str(&text).map_err(|e| BakeError::Phases {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })?;
-    clip.validate().map_err(|e| BakeError::Phases {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    Ok(clip)
+    })
 }

@@ -19,7 +19,6 @@
 //! ```
 
 pub mod bake;
-pub mod binary;
 pub mod bones;
 pub mod import;
 pub mod layout;

@@ -96,7 +96,7 @@ fn before_lift(
     dt: f32,
 ) -> (Walker, f32) {
     let mut w = Walker {
-        ik: FootIk::new(2),
+        ik: FootIk::new(2).unwrap(),
         path: Path {
             start,
             offset: 0.0,
@@ -161,9 +161,9 @@ fn benches(c: &mut Criterion) {
     );
 
     // Each lift-off steps a fresh clone of the solver in place (`iter_batched_ref`), as an
-    // engine calls `update` on the solver it keeps; the clones are made and dropped untimed.
-    // (Until the fourteenth session the routine took the clone by value and returned it, so
-    // each timed lift-off also moved the 3 KB solver in and out of the routine.)
+    // engine calls `update` on the solver it keeps; the clones are made and dropped untimed
+    // (taken by value and returned, each timed lift-off would also move the 3 KB solver in and
+    // out of the routine).
     let mut g = c.benchmark_group("predict");
     let lift = Sampled::new(&w.path, &clip, t_lift, dt);
     let lift_stairs = Sampled::new(&on_stairs.path, &clip, t_stairs, dt);
@@ -245,7 +245,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 reactive
-                    .update(dt, root.y, black_box(&ankles), &terrain, &rc)
+                    .update(dt, root.y, black_box(&ankles), &[0.1, 0.1], &terrain, &rc)
                     .unwrap(),
             )
         })
@@ -266,7 +266,7 @@ fn benches(c: &mut Criterion) {
             }
         })
         .collect();
-    let mut solvers: Vec<FootIk> = paths.iter().map(|_| FootIk::new(2)).collect();
+    let mut solvers: Vec<FootIk> = paths.iter().map(|_| FootIk::new(2).unwrap()).collect();
     let mut t = 0.0f32;
     for (ik, p) in solvers.iter_mut().zip(&paths) {
         let input = Sampled::new(p, &clip, 0.0, 0.0);
@@ -286,8 +286,8 @@ fn benches(c: &mut Criterion) {
     // before the timed loop, as an engine's animation makes them. `10k_60hz` runs the frame
     // through `CrowdUpdate`, the crate's crowd loop: each solver's state hinted into cache three
     // walkers ahead, and each lift-off hinted the frame before has its debug record and terrain
-    // loaded from sixteen walkers ahead (since the fourteenth session).
-    // `10k_60hz_state_prefetch` is the loop the row timed before, each solver hinted three
+    // loaded from sixteen walkers ahead.
+    // `10k_60hz_state_prefetch` is the simpler loop, each solver hinted three
     // walkers on (`FootIk::prefetch`) and no terrain; `10k_60hz_no_prefetch` the same without
     // the hint, each update waiting on its solver's lines.
     let mut inputs: Vec<Sampled<'_>> = Vec::with_capacity(paths.len());
@@ -326,7 +326,7 @@ fn benches(c: &mut Criterion) {
         });
     }
     // The same frame with each walker's input sampled just before its update, in the timed
-    // loop (what `crowd/10k_60hz` timed until the ninth session).
+    // loop.
     g.bench_function("10k_60hz_sampling_too", |b| {
         b.iter(|| {
             next(&mut t);

@@ -14,8 +14,6 @@ pub struct FootTarget {
     pub offset_world: Vec3,
     /// Tilt that aligns the sole with the ground (apply as `tilt * animated_foot_rotation`).
     pub tilt: Quat,
-    /// How much of the IK to apply, in `[0, 1]`.
-    pub alpha: f32,
 }
 
 impl Default for FootTarget {
@@ -24,7 +22,6 @@ impl Default for FootTarget {
             ankle_world: Vec3::ZERO,
             offset_world: Vec3::ZERO,
             tilt: Quat::IDENTITY,
-            alpha: 1.0,
         }
     }
 }
@@ -110,7 +107,6 @@ mod tests {
                 f.ankle_world = Vec3::splat(i as f32 + 1.0);
                 f.offset_world = Vec3::new(0.0, i as f32 * 0.1, 0.0);
                 f.tilt = Quat::from_rotation_x(0.1 * i as f32);
-                f.alpha = 0.5;
             }
             src.pelvis_offset = Vec3::Y * -0.05;
             let mut dst = IkTargets::new(to);

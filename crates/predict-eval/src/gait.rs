@@ -242,10 +242,35 @@ pub fn make_stand(feet: &[(Vec3, Vec3)]) -> Clip {
     }
 }
 
+/// A whole leg in root space: the hip and knee the evaluator's own two-bone IK starts from, and
+/// the foot the solver reads ([`foot`](Self::foot)).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LimbPose {
+    /// Hip (upper leg root).
+    pub hip: Vec3,
+    /// Knee.
+    pub knee: Vec3,
+    /// Ankle.
+    pub ankle: Vec3,
+    /// Toe (ball of the foot).
+    pub toe: Vec3,
+}
+
+impl LimbPose {
+    /// The foot, as the solver reads it.
+    #[must_use]
+    pub fn foot(&self) -> LegPose {
+        LegPose {
+            ankle: self.ankle,
+            toe: self.toe,
+        }
+    }
+}
+
 /// A whole leg pose in root space from an ankle and toe: the hip above the foot's track at the
 /// rig's hip height, the knee from two-bone IK bending forward (the ankle kept within reach).
 #[must_use]
-pub fn leg_pose(rig: &Rig, side: usize, ankle: Vec3, toe: Vec3) -> LegPose {
+pub fn leg_pose(rig: &Rig, side: usize, ankle: Vec3, toe: Vec3) -> LimbPose {
     limb_pose(&rig.limbs()[side], ankle, toe)
 }
 
@@ -268,7 +293,7 @@ pub fn limb_pole(limb: &Limb, ankle: Vec3, toe: Vec3) -> Vec3 {
 /// IK bending along the foot's heading (against it for a limb that bends backward), the ankle
 /// kept within reach.
 #[must_use]
-pub fn limb_pose(limb: &Limb, ankle: Vec3, toe: Vec3) -> LegPose {
+pub fn limb_pose(limb: &Limb, ankle: Vec3, toe: Vec3) -> LimbPose {
     let hip = limb.hip;
     let pole = limb_pole(limb, ankle, toe);
     // Any knee with the right bone lengths seeds the solver.
@@ -278,7 +303,7 @@ pub fn limb_pose(limb: &Limb, ankle: Vec3, toe: Vec3) -> LegPose {
         ankle: hip + Vec3::new(0.0, -limb.thigh - limb.shin, 0.0),
     };
     let solved = solve_two_bone(&seed, ankle, pole, 0.999);
-    LegPose {
+    LimbPose {
         hip,
         knee: solved.knee,
         ankle: solved.ankle,

@@ -806,7 +806,7 @@ impl Walker {
         );
         Self {
             mode,
-            ik: FootIk::new(feet),
+            ik: FootIk::new(feet).expect("1 to MAX_FEET feet, checked above"),
             profile: RootProfile::new(terrain, from, to),
             frame: 0,
             time: 0.0,
@@ -858,6 +858,7 @@ impl Walker {
         &mut self,
         terrain: &TriangleTerrain,
         input: &FrameInput<'_>,
+        poses: &[gait::LimbPose],
         config: &PredictConfig,
         time: f32,
         driver: &Driver<'_>,
@@ -871,7 +872,7 @@ impl Walker {
             time,
             input,
             driver.rig().hip_height,
-            (driver.limbs(), &heights),
+            (driver.limbs(), poses, &heights),
             &self.ik,
             self.mode,
             &mut self.predicted,
@@ -908,6 +909,8 @@ impl Walker {
             self.ik.foot_count(),
             "the walker was made for another foot count"
         );
+        let mut poses = [gait::LimbPose::default(); MAX_FEET];
+        let poses = &mut poses[..feet];
         let mut legs = [LegPose::default(); MAX_FEET];
         let legs = &mut legs[..feet];
         let frame = match driver {
@@ -977,15 +980,16 @@ impl Walker {
                 let root = Vec3::new(self.travelled.x, root_y, self.travelled.z);
                 let mut ankles = Vec::with_capacity(clips.len());
                 let mut toes = Vec::with_capacity(clips.len());
-                for (side, leg) in legs.iter_mut().enumerate() {
+                for (side, (pose, leg)) in poses.iter_mut().zip(legs.iter_mut()).enumerate() {
                     ankles.clear();
                     toes.clear();
                     for (c, &ct) in clips.iter().zip(&times) {
                         ankles.push(c.ankle_root_space(side, ct));
                         toes.push(c.toe_root_space(side, ct));
                     }
-                    *leg =
+                    *pose =
                         gait::limb_pose(&limbs[side], group.reblend(&ankles), group.reblend(&toes));
+                    *leg = pose.foot();
                 }
                 let velocity = path * speed;
                 let input = FrameInput {
@@ -1001,7 +1005,7 @@ impl Walker {
                     run_weight: w,
                     moving: m > 0.05,
                 };
-                self.solve(terrain, &input, &config, t, &driver)?
+                self.solve(terrain, &input, poses, &config, t, &driver)?
             }
             Driver::Take(take) => {
                 let clip = &take.clip;
@@ -1023,12 +1027,13 @@ impl Walker {
                 let (root_y, slope) = self.profile.at(self.travelled.z);
                 let root = Vec3::new(0.0, root_y, self.travelled.z);
                 let times = [t];
-                for (side, leg) in legs.iter_mut().enumerate() {
-                    *leg = gait::limb_pose(
+                for (side, (pose, leg)) in poses.iter_mut().zip(legs.iter_mut()).enumerate() {
+                    *pose = gait::limb_pose(
                         &limbs[side],
                         clip.ankle_root_space(side, t),
                         clip.toe_root_space(side, t),
                     );
+                    *leg = pose.foot();
                 }
                 let input = FrameInput {
                     dt,
@@ -1043,7 +1048,7 @@ impl Walker {
                     run_weight: if clip.gait == Gait::Walk { 0.0 } else { 1.0 },
                     moving: true,
                 };
-                self.solve(terrain, &input, &config, t, &driver)?
+                self.solve(terrain, &input, poses, &config, t, &driver)?
             }
         };
         self.frame += 1;
@@ -1105,7 +1110,7 @@ fn record(
     time: f32,
     input: &FrameInput<'_>,
     hip_height: f32,
-    (limbs, foot_heights): (&[Limb], &[f32; MAX_FEET]),
+    (limbs, poses, foot_heights): (&[Limb], &[gait::LimbPose], &[f32; MAX_FEET]),
     ik: &FootIk,
     mode: Mode,
     predicted: &mut [Option<Vec3>; MAX_FEET],
@@ -1121,7 +1126,7 @@ fn record(
         foot_count: input.legs.len(),
         ..Frame::default()
     };
-    for (side, leg) in input.legs.iter().enumerate() {
+    for (side, leg) in poses.iter().enumerate() {
         let in_swing = output.in_swing[side];
         if in_swing {
             if output.swing_progress[side] == 0.0 || predicted[side].is_none() {

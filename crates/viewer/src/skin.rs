@@ -52,8 +52,8 @@ impl SkinnedMesh {
     /// not found.
     pub fn load(path: &Path) -> Result<Self, String> {
         let gltf = gltf::Gltf::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let buffers = predict_core::terrain::gltf_buffers(&gltf, path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let buffers =
+            curve_bake::import::gltf::read_buffers(&gltf, path).map_err(|e| e.to_string())?;
         Self::from_gltf(&gltf, &buffers, path)
     }
 

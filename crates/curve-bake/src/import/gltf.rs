@@ -82,6 +82,58 @@ fn parse_error(path: &Path, message: String) -> BakeError {
     }
 }
 
+/// The bytes of every buffer of the glTF file at `path`, indexed as `gltf.buffers()`: the GLB's
+/// binary chunk, a base64 data URI, or a file beside the glTF. Images are never read.
+///
+/// # Errors
+/// [`BakeError::Io`] for a buffer file that cannot be read, [`BakeError::Parse`] naming the
+/// buffer when it is missing, undecodable or shorter than it declares.
+pub fn read_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, BakeError> {
+    use base64::Engine as _;
+    let dir = path.parent().unwrap_or_else(|| Path::new("."));
+    let mut all = Vec::with_capacity(gltf.buffers().len());
+    for buffer in gltf.buffers() {
+        let index = buffer.index();
+        let bytes = match buffer.source() {
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                parse_error(
+                    path,
+                    format!("buffer {index}: the file has no binary chunk"),
+                )
+            })?,
+            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
+                Some(data) => {
+                    let Some((_, encoded)) = data.split_once(";base64,") else {
+                        return Err(parse_error(
+                            path,
+                            format!("buffer {index}: only base64 data URIs are read"),
+                        ));
+                    };
+                    base64::engine::general_purpose::STANDARD
+                        .decode(encoded)
+                        .map_err(|e| parse_error(path, format!("buffer {index}: base64: {e}")))?
+                }
+                None => std::fs::read(dir.join(uri)).map_err(|source| BakeError::Io {
+                    path: dir.join(uri),
+                    source,
+                })?,
+            },
+        };
+        if bytes.len() < buffer.length() {
+            return Err(parse_error(
+                path,
+                format!(
+                    "buffer {index}: {} bytes where {} are declared",
+                    bytes.len(),
+                    buffer.length()
+                ),
+            ));
+        }
+        all.push(bytes);
+    }
+    Ok(all)
+}
+
 impl GltfClips {
     /// Reads the nodes, the first skin's joints and every animation.
     ///
@@ -97,8 +149,7 @@ impl GltfClips {
             },
             other => parse_error(path, format!("not a valid glTF file: {other}")),
         })?;
-        let buffers =
-            predict_core::terrain::gltf_buffers(&gltf, path).map_err(|m| parse_error(path, m))?;
+        let buffers = read_buffers(&gltf, path)?;
         let doc = &gltf.document;
         let n = doc.nodes().len();
         let names: Vec<String> = doc

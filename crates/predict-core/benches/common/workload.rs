@@ -91,17 +91,14 @@ pub(crate) fn heightfield(n: usize) -> TriangleTerrain {
     TriangleTerrain::new(v, t).unwrap()
 }
 
-/// The legs at clip time `t`: the clip's ankle and toe, a fixed hip and knee.
+/// The legs at clip time `t`: the clip's ankle and toe (the rest of a revision's `LegPose`, if
+/// it has more, at its defaults: `scripts/ab-bench.sh` builds this against older revisions).
+#[allow(clippy::needless_update)]
 pub(crate) fn pose(clip: &Clip, t: f32) -> [LegPose; 2] {
-    [0, 1].map(|f| {
-        let ankle = clip.ankle_root_space(f, t);
-        let x = ankle.x;
-        LegPose {
-            hip: Vec3::new(x, 0.88, 0.0),
-            knee: Vec3::new(x, 0.48, 0.05),
-            ankle,
-            toe: clip.toe_root_space(f, t),
-        }
+    [0, 1].map(|f| LegPose {
+        ankle: clip.ankle_root_space(f, t),
+        toe: clip.toe_root_space(f, t),
+        ..LegPose::default()
     })
 }
 

@@ -12,24 +12,24 @@ use crate::config::PredictConfig;
 use crate::terrain::{RegionPrefetch, Terrain, Walked};
 
 /// How many solvers ahead of the one updated [`CrowdUpdate`] hints the next one's state into
-/// cache ([`FootIk::prefetch`]).
-pub const STATE_AHEAD: usize = 3;
+/// cache.
+pub(crate) const STATE_AHEAD: usize = 3;
 
 /// How many solvers ahead of the one updated [`CrowdUpdate`] starts loading the terrain of a
 /// lift-off hinted the frame before: a level of the terrain's tree a solver, so the deepest
 /// levels arrive by the lift-off.
-pub const TERRAIN_AHEAD: usize = 16;
+pub(crate) const TERRAIN_AHEAD: usize = 16;
 
 /// Most terrain regions loading, or loaded and waiting for their update, at once; a hint past
 /// them is dropped.
 const IN_FLIGHT: usize = 8;
 
 /// A frame of every solver of a crowd, in one loop that loads ahead what the updates will read:
-/// each solver's state [`STATE_AHEAD`] solvers before it, and for each lift-off the frame before
-/// hinted ([`FootIk::update_hinted`]) its debug record and its terrain from [`TERRAIN_AHEAD`]
-/// solvers before it, the terrain a level of its tree a solver ([`Terrain::prefetch_step`]).
-/// A walk that has ended by its solver's update is handed to it ([`Walked`]): the lift-off's
-/// landing and transition points read the leaves the walk met instead of the tree. The updates
+/// each solver's state three solvers before it, and for each lift-off that the frame before
+/// saw coming its debug record and its terrain sixteen solvers before it, the terrain a level
+/// of its tree a solver. A walk of that terrain that has ended by its solver's update is handed
+/// to it: the lift-off's landing and transition points read the leaves the walk met instead of
+/// the tree. The updates
 /// are exactly [`FootIk::update`]'s (the same outputs, bit for bit); only their memory arrives
 /// sooner and their terrain is searched less. Keep the solvers in the same order from frame to
 /// frame: the hints are by position.
@@ -46,7 +46,7 @@ const IN_FLIGHT: usize = 8;
 /// #     inputs: &[FrameInput<'_>],
 /// # ) -> Result<(), predict_core::predict::CrowdError> {
 /// let config = PredictConfig::default();
-/// let mut crowd: Vec<FootIk> = (0..inputs.len()).map(|_| FootIk::new(2)).collect();
+/// let mut crowd: Vec<FootIk> = (0..inputs.len()).map(|_| FootIk::new(2).unwrap()).collect();
 /// let mut frame = CrowdUpdate::new();
 /// // Every frame, with that frame's inputs:
 /// frame.update(&mut crowd, |i| inputs[i], terrain, &config)?;
@@ -65,8 +65,10 @@ pub struct CrowdUpdate {
     owners: [usize; IN_FLIGHT],
     loading_len: usize,
     /// Updates handed a walk that ended knowing every leaf it met, and all updates handed one
-    /// ([`walks`](Self::walks)).
+    /// (`walks`, with the `internals` feature).
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     walks_used: u64,
+    #[cfg_attr(not(feature = "internals"), allow(dead_code))]
     walks_handed: u64,
 }
 
@@ -94,6 +96,7 @@ impl CrowdUpdate {
     /// end and complete)`. The second is how many lift-offs could read the walk's leaves; the
     /// rest searched the tree (a walk not ended by its solver's turn, or one that met too many
     /// nodes).
+    #[cfg(feature = "internals")]
     #[must_use]
     pub fn walks(&self) -> (u64, u64) {
         (self.walks_handed, self.walks_used)
@@ -133,7 +136,7 @@ impl CrowdUpdate {
         self.loading_len = 0;
         for i in 0..solvers.len() {
             if let Some(ahead) = solvers.get(i + STATE_AHEAD) {
-                ahead.prefetch();
+                ahead.prefetch_state();
             }
             for region in &mut self.loading[..self.loading_len] {
                 if !region.is_done() {

@@ -26,10 +26,8 @@ pub mod transitions;
 
 use core::fmt;
 
-pub use crowd::{CrowdError, CrowdUpdate, STATE_AHEAD, TERRAIN_AHEAD};
-pub use solver::{
-    ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, SolveError, TerrainBox,
-};
+pub use crowd::{CrowdError, CrowdUpdate};
+pub use solver::{ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
 
 /// Why a prediction was not applied; the foot falls back to reactive IK smoothly.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -18,15 +18,12 @@ use crate::math::{cos, sin};
 use crate::phase::MAX_FEET;
 use crate::reactive::{ReactiveConfig, ReactiveFootIk};
 use crate::targets::{FootTarget, IkTargets, approach};
-use crate::terrain::{Terrain, TerrainError};
+use crate::terrain::Terrain;
 
-/// The animated pose of one leg this frame, root space (+Z forward, +Y up), before any IK.
+/// The animated foot of one leg this frame, root space (+Z forward, +Y up), before any IK: what
+/// the solver reads of the pose (the leg's hip and knee are the caller's, for its own IK).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LegPose {
-    /// Hip (upper leg root).
-    pub hip: Vec3,
-    /// Knee.
-    pub knee: Vec3,
     /// Ankle.
     pub ankle: Vec3,
     /// Toe (ball of the foot).
@@ -49,11 +46,11 @@ pub enum ClipTimes<'a> {
 }
 
 /// A box of world space, its lower and upper corners: where a lift-off will read the terrain
-/// ([`FootIk::update_hinted`]).
-pub type TerrainBox = (Vec3, Vec3);
+/// (`FootIk::update_hinted`, with the `internals` feature).
+pub(crate) type TerrainBox = (Vec3, Vec3);
 
 /// Where a lift-off due within the next frame will read the terrain, and which feet lift
-/// ([`FootIk::update_hinted`]'s box, with the feet a crowd hints the debug records of).
+/// (`FootIk::update_hinted`'s box, with the feet a crowd hints the debug records of).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct LiftHint {
     pub(crate) region: TerrainBox,
@@ -88,15 +85,14 @@ pub struct FrameInput<'a> {
     pub moving: bool,
 }
 
-/// Why a frame could not be solved.
+/// Why a frame could not be solved (or a solver made).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum SolveError {
     /// The configuration is invalid.
     Config(ConfigError),
     /// The blend weights or clip lengths are invalid.
     Blend(BlendError),
-    /// A terrain query was refused.
-    Terrain(TerrainError),
     /// A clip has a different number of feet than the legs given.
     FootCount {
         /// Index of the clip.
@@ -122,6 +118,11 @@ pub enum SolveError {
     },
     /// An input field is NaN or infinite (or `dt` negative); the field is named.
     BadInput(&'static str),
+    /// A solver was asked for no feet or more than [`MAX_FEET`].
+    SolverFeet {
+        /// Feet asked for.
+        found: usize,
+    },
 }
 
 impl fmt::Display for SolveError {
@@ -129,7 +130,6 @@ impl fmt::Display for SolveError {
         match self {
             Self::Config(e) => e.fmt(f),
             Self::Blend(e) => e.fmt(f),
-            Self::Terrain(e) => e.fmt(f),
             Self::FootCount {
                 clip,
                 found,
@@ -149,6 +149,12 @@ impl fmt::Display for SolveError {
             Self::BadInput(field) => {
                 write!(f, "frame input `{field}` is not finite (or dt is negative)")
             }
+            Self::SolverFeet { found } => {
+                write!(
+                    f,
+                    "a solver drives 1 to {MAX_FEET} feet, {found} were asked for"
+                )
+            }
         }
     }
 }
@@ -163,11 +169,6 @@ impl From<ConfigError> for SolveError {
 impl From<BlendError> for SolveError {
     fn from(e: BlendError) -> Self {
         Self::Blend(e)
-    }
-}
-impl From<TerrainError> for SolveError {
-    fn from(e: TerrainError) -> Self {
-        Self::Terrain(e)
     }
 }
 
@@ -318,12 +319,24 @@ pub struct FootIk {
 }
 
 impl FootIk {
-    /// A solver for a character with `foot_count` feet (at most [`MAX_FEET`]). Its one
+    /// A solver for a character with `foot_count` feet, 1 to [`MAX_FEET`]. Its one
     /// allocation, the debug record, is made here (and by `clone`), never by a frame.
-    #[must_use]
-    pub fn new(foot_count: usize) -> Self {
-        let count = foot_count.min(MAX_FEET);
-        Self {
+    ///
+    /// ```
+    /// use predict_core::predict::{FootIk, SolveError};
+    /// assert_eq!(FootIk::new(2)?.foot_count(), 2);
+    /// assert!(matches!(FootIk::new(5), Err(SolveError::SolverFeet { found: 5 })));
+    /// # Ok::<(), SolveError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`SolveError::SolverFeet`] for no feet or more than [`MAX_FEET`].
+    pub fn new(foot_count: usize) -> Result<Self, SolveError> {
+        if !(1..=MAX_FEET).contains(&foot_count) {
+            return Err(SolveError::SolverFeet { found: foot_count });
+        }
+        let count = foot_count;
+        Ok(Self {
             feet: [FootState::default(); MAX_FEET],
             plans: [None; MAX_FEET],
             count,
@@ -350,7 +363,7 @@ impl FootIk {
                 swing_progress: [0.0; MAX_FEET],
             },
             debug: Box::new([FootDebug::default(); MAX_FEET]),
-        }
+        })
     }
 
     /// Number of feet the solver drives.
@@ -361,15 +374,16 @@ impl FootIk {
 
     /// Gives each foot its own ankle height above the sole, overriding the configuration's
     /// `foot_height_modify` foot by foot: a quadruped's front paws and hind hocks stand at
-    /// different heights.
+    /// different heights. Prediction and the reactive baseline both use them.
     ///
     /// ```
     /// use predict_core::predict::FootIk;
-    /// let ik = FootIk::new(4).with_foot_heights(&[0.15, 0.15, 0.06, 0.06]).unwrap();
+    /// let ik = FootIk::new(4)?.with_foot_heights(&[0.15, 0.15, 0.06, 0.06])?;
     /// assert_eq!(ik.foot_height(2, &Default::default()), 0.06);
     /// // One height per foot, finite and not negative.
-    /// assert!(FootIk::new(2).with_foot_heights(&[0.1]).is_err());
-    /// assert!(FootIk::new(2).with_foot_heights(&[0.1, f32::NAN]).is_err());
+    /// assert!(FootIk::new(2)?.with_foot_heights(&[0.1]).is_err());
+    /// assert!(FootIk::new(2)?.with_foot_heights(&[0.1, f32::NAN]).is_err());
+    /// # Ok::<(), predict_core::predict::SolveError>(())
     /// ```
     ///
     /// # Errors
@@ -420,9 +434,12 @@ impl FootIk {
     /// them to stay) so that each update finds its state loaded. For one character it is of no
     /// use. On targets without a prefetch instruction (other than x86 with SSE) it does nothing.
     ///
+    /// [`CrowdUpdate`](super::CrowdUpdate) does this for every solver of a crowd; this hook (with
+    /// the `internals` feature, not covered by semver) is for measuring it.
+    ///
     /// ```
     /// # use predict_core::predict::FootIk;
-    /// let mut crowd: Vec<FootIk> = (0..100).map(|_| FootIk::new(2)).collect();
+    /// let mut crowd: Vec<FootIk> = (0..100).map(|_| FootIk::new(2).unwrap()).collect();
     /// for i in 0..crowd.len() {
     ///     if let Some(ahead) = crowd.get(i + 3) {
     ///         ahead.prefetch();
@@ -430,8 +447,16 @@ impl FootIk {
     ///     // crowd[i].update(&input, &terrain, &config)?;
     /// }
     /// ```
+    #[cfg(feature = "internals")]
     #[inline]
     pub fn prefetch(&self) {
+        self.prefetch_state();
+    }
+
+    /// [`CrowdUpdate`](super::CrowdUpdate)'s hint of this solver's state into cache (what the
+    /// `internals` feature's `prefetch` does).
+    #[inline]
+    pub(crate) fn prefetch_state(&self) {
         // The header, the feet, the output and a biped's two plans (the first two thirds of the
         // solver); a quadruped's other two plans beside them.
         const BIPED: usize =
@@ -443,7 +468,7 @@ impl FootIk {
     }
 
     /// Hints the debug records of `feet` (bit `f` for foot `f`) into cache (what their
-    /// lift-offs write), as [`prefetch`](Self::prefetch) does the state.
+    /// lift-offs write), as `prefetch_state` does the state.
     #[inline]
     pub(crate) fn prefetch_debug(&self, feet: u8) {
         for (f, debug) in self.debug.iter().enumerate() {
@@ -505,7 +530,7 @@ impl FootIk {
         for t in [&o.targets, &o.predictive, &o.reactive] {
             s += t.pelvis_offset.x;
             for f in t.feet() {
-                s += f.alpha;
+                s += f.tilt.x;
             }
         }
         for plan in self.plans[..n].iter().flatten() {
@@ -534,16 +559,17 @@ impl FootIk {
     /// clip; none on a first frame or with `dt` 0), a box around its path from the planted
     /// foot box to about where it lands (one stride on at the root's velocity; the foot box's
     /// bounds and 4 cm about it, the landing's reach below and the transition boxes' above). A
-    /// crowd hands it to [`Terrain::prefetch_step`](crate::terrain::Terrain::prefetch_step) a
+    /// crowd hands it to `Terrain::prefetch_step` a
     /// few characters before that update ([`CrowdUpdate`](crate::predict::CrowdUpdate) does),
     /// so that the lift-off finds its terrain in cache, and hands the walk to the update
-    /// ([`Walked`](crate::terrain::Walked)), whose searches inside it then read the leaves it
+    /// (`Walked`), whose searches inside it then read the leaves it
     /// met. A hint only: turning, a blend or a changing `dt` can move the lift-off out of it,
     /// which costs nothing but the wasted loads (the searches outside it walk the tree). The
     /// same frame as `update` otherwise (the same output, bit for bit).
     ///
     /// # Errors
     /// As [`update`](Self::update).
+    #[cfg(feature = "internals")]
     pub fn update_hinted<T: Terrain + ?Sized>(
         &mut self,
         input: &FrameInput<'_>,
@@ -603,18 +629,23 @@ impl FootIk {
                 expected: n,
             });
         }
+        if clips.len() > MAX_BLEND_CLIPS {
+            return Err(BlendError::TooManyClips(clips.len()).into());
+        }
         let mut lengths = [0.0f32; MAX_BLEND_CLIPS];
-        for (i, c) in clips.iter().enumerate().take(MAX_BLEND_CLIPS) {
-            if c.foot_count() != n {
+        for (i, c) in clips.iter().enumerate() {
+            // The curves' and the phases' feet (the same in a validated clip).
+            let found = c.foot_count().max(c.phases.foot_count());
+            if c.foot_count() != n || c.phases.foot_count() != n {
                 return Err(SolveError::FootCount {
                     clip: i,
-                    found: c.foot_count(),
+                    found,
                     expected: n,
                 });
             }
             lengths[i] = c.length();
         }
-        let group = SyncGroup::new(&lengths[..clips.len().min(MAX_BLEND_CLIPS)], input.weights)?;
+        let group = SyncGroup::new(&lengths[..clips.len()], input.weights)?;
         // A constant with one clip.
         let clip_count = if ONE { 1 } else { group.len() };
         // Each clip's time (each foot's remaining swing in every clip's own time follows, foot
@@ -649,9 +680,18 @@ impl FootIk {
         let root = input.root_position;
         let rot = input.root_rotation.normalize();
         let mut raw = [Vec3::ZERO; MAX_FEET];
+        let mut reach = root.abs();
         for (f, r) in raw.iter_mut().enumerate().take(n) {
-            *r = root + rot * input.legs[f].ankle;
+            let leg = &input.legs[f];
+            *r = root + rot * leg.ankle;
+            reach += 2.0 * (leg.ankle.abs() + leg.toe.abs());
         }
+        if !reach.is_finite() {
+            // Finite numbers whose world positions might not be (past `f32`'s range).
+            return Err(SolveError::BadInput("legs"));
+        }
+        // Nothing fails past this point: a refused terrain query is a rejected prediction or a
+        // reactive trace that met nothing, so an error leaves the solver as it was.
 
         if !self.initialized {
             self.initialize(input, &raw, terrain, config)?;
@@ -730,7 +770,6 @@ impl FootIk {
             t.ankle_world = ankle;
             t.offset_world = ankle - raw[f];
             t.tilt = tilt;
-            t.alpha = 1.0;
         }
         if let Some(d) = self.pelvis.driver {
             let u = self.feet[d].progress;
@@ -826,9 +865,18 @@ impl FootIk {
             // The last frame's predictive targets: where the feet were shown.
             self.reactive.follow(&self.output.predictive);
         }
-        let reactive =
-            self.reactive
-                .update(dt, root.y, &raw[..n], terrain, &self.reactive_config)?;
+        let mut heights = [0.0f32; MAX_FEET];
+        for (f, h) in heights.iter_mut().enumerate().take(n) {
+            *h = self.foot_height(f, config);
+        }
+        let reactive = self.reactive.update_or_miss(
+            dt,
+            root.y,
+            &raw[..n],
+            &heights[..n],
+            terrain,
+            &self.reactive_config,
+        );
         self.reactive_behind = false;
         let mut targets = IkTargets::new(n);
         for (f, t) in targets.feet_mut().iter_mut().enumerate() {
@@ -849,7 +897,6 @@ impl FootIk {
             t.offset_world = from.offset_world;
             t.ankle_world = raw[f] + t.offset_world;
             t.tilt = from.tilt;
-            t.alpha = 1.0;
         }
         targets.pelvis_offset = if pelvis_alpha >= 1.0 {
             predictive.pelvis_offset
@@ -1255,10 +1302,8 @@ fn input_is_sound(input: &FrameInput<'_>) -> bool {
         + Vec4::from(input.root_rotation)
         + Vec4::from((input.root_velocity, input.yaw_rate));
     for leg in input.legs {
-        let (h, k, a, t) = (leg.hip, leg.knee, leg.ankle, leg.toe);
-        sum += Vec4::new(h.x, h.y, h.z, k.x)
-            + Vec4::new(k.y, k.z, a.x, a.y)
-            + Vec4::new(a.z, t.x, t.y, t.z);
+        let (a, t) = (leg.ankle, leg.toe);
+        sum += Vec4::new(a.x, a.y, a.z, t.x) + Vec4::new(t.y, t.z, 0.0, 0.0);
     }
     let times: f32 = match input.times {
         ClipTimes::PerClip(t) => t.iter().sum(),
@@ -1295,11 +1340,7 @@ fn name_bad_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
         return Err(SolveError::BadInput("run_weight"));
     }
     for leg in input.legs {
-        if !(leg.hip.is_finite()
-            && leg.knee.is_finite()
-            && leg.ankle.is_finite()
-            && leg.toe.is_finite())
-        {
+        if !(leg.ankle.is_finite() && leg.toe.is_finite()) {
             return Err(SolveError::BadInput("legs"));
         }
     }
@@ -1340,8 +1381,6 @@ mod tests {
     #[test]
     fn each_bad_input_is_named_and_huge_finite_ones_pass() {
         let leg = LegPose {
-            hip: Vec3::new(0.1, 0.9, 0.0),
-            knee: Vec3::new(0.1, 0.5, 0.05),
             ankle: Vec3::new(0.1, 0.1, 0.0),
             toe: Vec3::new(0.1, 0.0, 0.15),
         };
@@ -1375,12 +1414,10 @@ mod tests {
         );
         assert_eq!(bad(&|i| i.yaw_rate = f32::NAN), named("yaw_rate"));
         assert_eq!(bad(&|i| i.run_weight = f32::INFINITY), named("run_weight"));
-        for part in 0..12 {
+        for part in 0..6 {
             let mut l = legs;
             let v = match part / 3 {
-                0 => &mut l[1].hip,
-                1 => &mut l[1].knee,
-                2 => &mut l[1].ankle,
+                0 => &mut l[1].ankle,
                 _ => &mut l[1].toe,
             };
             v[part % 3] = f32::NAN;
@@ -1410,8 +1447,6 @@ mod tests {
         );
         // Finite numbers whose sum overflows are still valid.
         let huge = [LegPose {
-            hip: Vec3::splat(f32::MAX),
-            knee: Vec3::splat(f32::MAX),
             ankle: Vec3::splat(f32::MAX),
             toe: Vec3::splat(f32::MAX),
         }; 2];

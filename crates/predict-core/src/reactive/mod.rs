@@ -1,7 +1,8 @@
 //! The reactive baseline: ALS-style foot IK, faithfully (SPEC §5).
 //!
 //! Every frame, per foot, one downward trace from 0.50 m above to 0.45 m below the foot at root
-//! height; the foot offset target is `(hit + normal·foot_height) − (floor + up·foot_height)`; the
+//! height; the foot offset target is `(hit + normal·foot_height) − (floor + up·foot_height)`, with
+//! each foot's own ankle height above its sole (the same height the predictor uses); the
 //! current offset moves toward it with Unreal's `VInterpTo` at 30/s going down and 15/s going up;
 //! the ground rotation at 30/s; the pelvis toward the lower foot's target offset at 10/s going up
 //! and 15/s going down. It reacts only once a foot is over a change, which is what prediction fixes.
@@ -22,8 +23,6 @@ pub struct ReactiveConfig {
     pub trace_above: f32,
     /// Trace end below the floor point. ALS: 45 cm.
     pub trace_below: f32,
-    /// Ankle height above the sole. ALS: 13.5 cm.
-    pub foot_height: f32,
     /// Offset interpolation speed while the offset goes down. ALS: 30.
     pub interp_down: f32,
     /// Offset interpolation speed while the offset goes up. ALS: 15.
@@ -43,7 +42,6 @@ impl Default for ReactiveConfig {
         Self {
             trace_above: 0.5,
             trace_below: 0.45,
-            foot_height: 0.135,
             interp_down: 30.0,
             interp_up: 15.0,
             rotation_speed: 30.0,
@@ -98,32 +96,81 @@ impl ReactiveFootIk {
         self.traces
     }
 
-    /// Advances one frame. `ankles_world` are the animated ankles this frame, `root_height` the
-    /// root's (capsule bottom's) world height, `up` world up (+Y).
+    /// Advances one frame. `ankles_world` are the animated ankles this frame, `foot_heights`
+    /// each foot's ankle height above its sole (one per ankle; a missing one counts as 0.1 m),
+    /// `root_height` the root's (capsule bottom's) world height.
     ///
     /// # Errors
-    /// [`TerrainError`] if a trace is refused (a non-finite input).
+    /// [`TerrainError`] if a trace is refused (a non-finite input); the state is unchanged then.
     pub fn update<T: Terrain + ?Sized>(
         &mut self,
         dt: f32,
         root_height: f32,
         ankles_world: &[Vec3],
+        foot_heights: &[f32],
         terrain: &T,
         config: &ReactiveConfig,
     ) -> Result<IkTargets, TerrainError> {
         let n = self.count.min(ankles_world.len());
+        let mut hits = [None; MAX_FEET];
+        for (hit, &ankle) in hits.iter_mut().zip(ankles_world).take(n) {
+            *hit = terrain.cast_ray(&Self::trace(ankle, root_height, config))?;
+        }
+        Ok(self.apply(dt, root_height, ankles_world, foot_heights, &hits, config))
+    }
+
+    /// As [`update`](Self::update), a refused trace counting as one that met nothing (the foot
+    /// keeps its animated height): the solver's frame, which never fails once under way.
+    pub(crate) fn update_or_miss<T: Terrain + ?Sized>(
+        &mut self,
+        dt: f32,
+        root_height: f32,
+        ankles_world: &[Vec3],
+        foot_heights: &[f32],
+        terrain: &T,
+        config: &ReactiveConfig,
+    ) -> IkTargets {
+        let n = self.count.min(ankles_world.len());
+        let mut hits = [None; MAX_FEET];
+        for (hit, &ankle) in hits.iter_mut().zip(ankles_world).take(n) {
+            *hit = terrain
+                .cast_ray(&Self::trace(ankle, root_height, config))
+                .ok()
+                .flatten();
+        }
+        self.apply(dt, root_height, ankles_world, foot_heights, &hits, config)
+    }
+
+    /// The trace down through the foot's floor point (the ankle at root height).
+    #[inline]
+    fn trace(ankle: Vec3, root_height: f32, config: &ReactiveConfig) -> Ray {
+        let floor = Vec3::new(ankle.x, root_height, ankle.z);
+        Ray::new(
+            floor + Vec3::Y * config.trace_above,
+            Vec3::NEG_Y,
+            config.trace_above + config.trace_below,
+        )
+    }
+
+    /// The frame's interpolation from the traces' hits.
+    fn apply(
+        &mut self,
+        dt: f32,
+        root_height: f32,
+        ankles_world: &[Vec3],
+        foot_heights: &[f32],
+        hits: &[Option<crate::terrain::RayHit>; MAX_FEET],
+        config: &ReactiveConfig,
+    ) -> IkTargets {
+        let n = self.count.min(ankles_world.len());
         for (i, &ankle) in ankles_world.iter().enumerate().take(n) {
             let floor = Vec3::new(ankle.x, root_height, ankle.z);
-            let ray = Ray::new(
-                floor + Vec3::Y * config.trace_above,
-                Vec3::NEG_Y,
-                config.trace_above + config.trace_below,
-            );
+            let foot_height = foot_heights.get(i).copied().unwrap_or(0.1);
             self.traces += 1;
-            let (target, tilt) = match terrain.cast_ray(&ray)? {
+            let (target, tilt) = match hits[i] {
                 Some(hit) if !hit.back_face => {
-                    let target = (hit.point + hit.normal * config.foot_height)
-                        - (floor + Vec3::Y * config.foot_height);
+                    let target =
+                        (hit.point + hit.normal * foot_height) - (floor + Vec3::Y * foot_height);
                     (target, ground_tilt(hit.normal, config.max_tilt))
                 }
                 _ => (Vec3::ZERO, Quat::IDENTITY),
@@ -149,7 +196,7 @@ impl ReactiveFootIk {
             config.pelvis_down
         };
         self.pelvis = vinterp_to(self.pelvis, lowest, dt, speed);
-        Ok(self.targets_for(ankles_world))
+        self.targets_for(ankles_world)
     }
 
     /// The current targets for these animated ankles, without tracing or interpolating.
@@ -161,7 +208,6 @@ impl ReactiveFootIk {
             f.offset_world = self.offsets[i];
             f.ankle_world = ankle + self.offsets[i];
             f.tilt = self.tilts[i];
-            f.alpha = 1.0;
         }
         out.pelvis_offset = self.pelvis;
         out
@@ -209,6 +255,7 @@ mod tests {
                 1.0 / 60.0,
                 0.0,
                 &[Vec3::new(0.1, 0.1, 0.0), Vec3::new(-0.1, 0.1, 0.0)],
+                &[0.1, 0.1],
                 &t,
                 &ReactiveConfig::default(),
             )
@@ -223,11 +270,14 @@ mod tests {
         let mut r = ReactiveFootIk::new(2);
         let c = ReactiveConfig::default();
         let feet = [Vec3::new(0.1, 0.1, 1.5), Vec3::new(-0.1, 0.1, 0.0)];
-        let first = r.update(1.0 / 60.0, 0.0, &feet, &t, &c).unwrap();
+        let first = r
+            .update(1.0 / 60.0, 0.0, &feet, &[0.1, 0.1], &t, &c)
+            .unwrap();
         // 15/s · 1/60 s = a quarter of the 0.2 m gap in the first frame.
         assert!((first.feet()[0].offset_world.y - 0.05).abs() < 1e-4);
         for _ in 0..120 {
-            r.update(1.0 / 60.0, 0.0, &feet, &t, &c).unwrap();
+            r.update(1.0 / 60.0, 0.0, &feet, &[0.1, 0.1], &t, &c)
+                .unwrap();
         }
         let settled = r.targets_for(&feet);
         assert!((settled.feet()[0].offset_world.y - 0.2).abs() < 1e-3);

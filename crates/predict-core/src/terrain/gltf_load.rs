@@ -233,7 +233,7 @@ pub fn gltf_triangles(path: &Path) -> Result<(Vec<Vec3>, Vec<[u32; 3]>), GltfTer
 ///
 /// # Errors
 /// A message naming the buffer when it is missing, undecodable or shorter than declared.
-pub fn gltf_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, String> {
+pub(crate) fn gltf_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, String> {
     use base64::Engine as _;
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     let mut out = Vec::new();

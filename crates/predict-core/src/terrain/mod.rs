@@ -2,7 +2,8 @@
 //!
 //! [`TriangleTerrain`] holds indexed triangles and a flat BVH (built with `obvhs` when that
 //! feature is on); its traversal is this crate's own `no_std` code, nearest-first with a shrinking
-//! interval. [`BruteForceTerrain`] answers the same queries by testing every triangle: the oracle.
+//! interval. (The `internals` feature adds `BruteForceTerrain`, which answers the same queries by
+//! testing every triangle: the oracle the tests hold the BVH to.)
 //!
 //! Narrow phases are exact: a vertical sweep of a yaw-rotated box takes the highest point of each
 //! triangle over the box's footprint; a flat box (no height: a tilted sole) moving straight down
@@ -12,7 +13,10 @@
 //! its one-at-a-time form would. Where several triangles are met at exactly the same time (a
 //! box over level ground, a ray down a shared vertex), every query reports the one of the
 //! lowest index in the terrain's own order, whatever order its traversal meets them in: a
-//! [`TriangleTerrain`] gives exactly what [`TriangleTerrain::to_brute_force`] gives.
+//! [`TriangleTerrain`] gives exactly what testing every triangle gives.
+//!
+//! A terrain of the game's own (a physics engine's scene queries) implements [`Terrain`]'s three
+//! required queries; the batched ones have defaults that ask those.
 //!
 //! ```
 //! use predict_core::glam::Vec3;
@@ -52,13 +56,18 @@
 //! # Ok::<(), predict_core::terrain::TerrainError>(())
 //! ```
 
+// The oracle, the patch and the walks are public with the `internals` feature only (for this
+// workspace's tests and benchmarks); without it their `pub` items are the crate's own.
+#[cfg(any(test, feature = "internals"))]
 mod brute;
 mod bvh;
 #[cfg(feature = "gltf")]
 mod gltf_load;
 mod mesh;
 mod narrow;
+#[cfg_attr(not(feature = "internals"), allow(unreachable_pub))]
 mod patch;
+#[cfg_attr(not(feature = "internals"), allow(unreachable_pub))]
 mod prefetch;
 mod query;
 
@@ -66,12 +75,21 @@ use core::fmt;
 
 use glam::Vec3;
 
+#[cfg(feature = "internals")]
 pub use brute::BruteForceTerrain;
+#[cfg(all(test, not(feature = "internals")))]
+pub(crate) use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
-pub use gltf_load::{GltfTerrainError, gltf_buffers, gltf_triangles, load_gltf_terrain};
+pub use gltf_load::{GltfTerrainError, gltf_triangles, load_gltf_terrain};
+#[cfg(not(feature = "internals"))]
+pub(crate) use patch::TrianglePatch;
+#[cfg(feature = "internals")]
 pub use patch::{PATCH_TRIANGLES, TrianglePatch};
+#[cfg(feature = "internals")]
 pub use prefetch::{PREFETCH_FRONTIER, REGION_LEAVES, RegionPrefetch, Walked};
+#[cfg(not(feature = "internals"))]
+pub(crate) use prefetch::{PREFETCH_FRONTIER, REGION_LEAVES, RegionPrefetch, Walked};
 pub use query::{
     BoxSweep, HitStatus, MAX_PROFILE_SAMPLES, MAX_RAY_BATCH, ProfileHit, ProfileQuery, Ray, RayHit,
     SweepHit,
@@ -134,29 +152,36 @@ pub trait Terrain {
         Ok(())
     }
 
+    // The four methods below are the predictor's fast path through a `TriangleTerrain`'s tree
+    // (their types are public only with the `internals` feature): hidden, and each with a
+    // default that any other terrain keeps.
+
     /// Copies every triangle whose bounds meet the box `min..=max` (grown by a hair) into
     /// `patch`, which then answers the sweeps and downward rays that box covers exactly as this
-    /// terrain would ([`TrianglePatch`]), for several queries at one spot from one walk of the
+    /// terrain would (`TrianglePatch`), for several queries at one spot from one walk of the
     /// tree. `false` (the patch left covering nothing) when more triangles meet the box than a
     /// patch holds, or when the terrain does not gather (the default): ask the terrain itself.
+    #[doc(hidden)]
     fn gather(&self, min: Vec3, max: Vec3, patch: &mut TrianglePatch) -> bool {
         let _ = (min, max);
         patch.abandon();
         false
     }
 
-    /// One step of loading `region` into cache ([`RegionPrefetch`]): `true` while steps are
+    /// One step of loading `region` into cache (`RegionPrefetch`): `true` while steps are
     /// left. It must change no value and no query's answer; the default loads nothing and ends
     /// the walk.
+    #[doc(hidden)]
     fn prefetch_step(&self, region: &mut RegionPrefetch) -> bool {
         region.finish();
         false
     }
 
-    /// [`gather`](Self::gather), where `region` is a walk of this terrain
-    /// ([`prefetch_step`](Self::prefetch_step)) that may cover the box: a terrain that knows
+    /// `gather`, where `region` is a walk of this terrain
+    /// (`prefetch_step`) that may cover the box: a terrain that knows
     /// the leaves its walk met may read them instead of its tree. The same patch either way;
     /// the default ignores `region`.
+    #[doc(hidden)]
     fn gather_in(
         &self,
         region: &RegionPrefetch,
@@ -168,12 +193,12 @@ pub trait Terrain {
         self.gather(min, max, patch)
     }
 
-    /// [`profile_times`](Self::profile_times), where `region` is a walk of this terrain that
-    /// may cover the query, as [`gather_in`](Self::gather_in). The same hits either way; the
-    /// default ignores `region`.
+    /// `profile_times`, where `region` is a walk of this terrain that may cover the query, as
+    /// `gather_in`. The same hits either way; the default ignores `region`.
     ///
     /// # Errors
-    /// As [`profile`](Self::profile).
+    /// As `profile`.
+    #[doc(hidden)]
     fn profile_times_in(
         &self,
         region: &RegionPrefetch,

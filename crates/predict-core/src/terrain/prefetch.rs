@@ -33,22 +33,6 @@ pub const REGION_LEAVES: usize = 128;
 /// [`Terrain::prefetch_step`]: super::Terrain::prefetch_step
 /// [`TriangleTerrain`]: super::TriangleTerrain
 /// [`Walked`]: super::Walked
-///
-/// ```
-/// # use predict_core::glam::Vec3;
-/// # use predict_core::terrain::{RegionPrefetch, Terrain, TriangleTerrain};
-/// let terrain = TriangleTerrain::new(
-///     vec![Vec3::ZERO, Vec3::X, Vec3::Z],
-///     vec![[0, 1, 2]],
-/// )?;
-/// let mut region = RegionPrefetch::new(Vec3::splat(-1.0), Vec3::splat(1.0));
-/// let mut steps = 0;
-/// while terrain.prefetch_step(&mut region) {
-///     steps += 1; // other work goes here, between the steps
-/// }
-/// assert!(region.is_done() && steps > 0);
-/// # Ok::<(), predict_core::terrain::TerrainError>(())
-/// ```
 #[derive(Clone, Debug)]
 pub struct RegionPrefetch {
     pub(crate) min: Vec3,
@@ -156,23 +140,6 @@ impl RegionPrefetch {
 ///
 /// A crowd's loop hands each character's update the walk of its lift-off's region
 /// ([`CrowdUpdate`](crate::predict::CrowdUpdate) does).
-///
-/// ```
-/// # use predict_core::glam::Vec3;
-/// # use predict_core::terrain::{RegionPrefetch, Terrain, TrianglePatch, TriangleTerrain, Walked};
-/// let terrain = TriangleTerrain::new(
-///     vec![Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 0.0, -1.0), Vec3::new(0.0, 0.0, 1.0)],
-///     vec![[0, 1, 2]],
-/// )?;
-/// let mut region = RegionPrefetch::new(Vec3::splat(-2.0), Vec3::splat(2.0));
-/// while terrain.prefetch_step(&mut region) {}
-/// let walked = Walked { terrain: &terrain, region: Some(&region) };
-/// let (mut a, mut b) = (TrianglePatch::new(), TrianglePatch::new());
-/// assert!(walked.gather(Vec3::splat(-0.5), Vec3::splat(0.5), &mut a));
-/// assert!(terrain.gather(Vec3::splat(-0.5), Vec3::splat(0.5), &mut b));
-/// assert_eq!(a.len(), b.len());
-/// # Ok::<(), predict_core::terrain::TerrainError>(())
-/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Walked<'a, T: ?Sized> {
     /// The terrain.
@@ -239,5 +206,48 @@ impl<T: Terrain + ?Sized> Terrain for Walked<'_, T> {
             Some(region) => self.terrain.profile_times_in(region, query, out),
             None => self.terrain.profile_times(query, out),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use alloc::vec;
+
+    use super::*;
+    use crate::terrain::TriangleTerrain;
+
+    #[test]
+    fn a_walk_steps_to_its_end() {
+        let terrain =
+            TriangleTerrain::new(vec![Vec3::ZERO, Vec3::X, Vec3::Z], vec![[0, 1, 2]]).unwrap();
+        let mut region = RegionPrefetch::new(Vec3::splat(-1.0), Vec3::splat(1.0));
+        let mut steps = 0;
+        while terrain.prefetch_step(&mut region) {
+            steps += 1; // other work goes here, between the steps
+        }
+        assert!(region.is_done() && steps > 0);
+    }
+
+    #[test]
+    fn a_walked_gather_is_the_terrains() {
+        let terrain = TriangleTerrain::new(
+            vec![
+                Vec3::new(-1.0, 0.0, -1.0),
+                Vec3::new(1.0, 0.0, -1.0),
+                Vec3::new(0.0, 0.0, 1.0),
+            ],
+            vec![[0, 1, 2]],
+        )
+        .unwrap();
+        let mut region = RegionPrefetch::new(Vec3::splat(-2.0), Vec3::splat(2.0));
+        while terrain.prefetch_step(&mut region) {}
+        let walked = Walked {
+            terrain: &terrain,
+            region: Some(&region),
+        };
+        let (mut a, mut b) = (TrianglePatch::new(), TrianglePatch::new());
+        assert!(walked.gather(Vec3::splat(-0.5), Vec3::splat(0.5), &mut a));
+        assert!(terrain.gather(Vec3::splat(-0.5), Vec3::splat(0.5), &mut b));
+        assert_eq!(a.len(), b.len());
     }
 }

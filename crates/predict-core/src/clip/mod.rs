@@ -3,6 +3,8 @@
 //! The bone curves are positions *relative to the root bone*, in root space (+Z forward, +X
 //! left, +Y up), sampled from the raw, un-IK'd animation.
 
+pub mod binary;
+
 use alloc::string::String;
 use alloc::vec::Vec;
 use core::fmt;
@@ -126,9 +128,12 @@ pub struct FootCurves {
     pub toe_root_space: Vec3Curve,
 }
 
-/// A baked clip. Build it with public fields, then [`validate`](Self::validate) it.
+/// A baked clip. Build it with public fields, then [`validate`](Self::validate) it; a clip read
+/// with serde (or [`Clip::from_binary`]) is validated as it is read, so a file that disagrees
+/// with itself is refused there, not when a frame uses it.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "ClipFields"))]
 pub struct Clip {
     /// Layout version; [`CLIP_SCHEMA_VERSION`] for clips this build writes.
     pub schema_version: u32,
@@ -148,6 +153,42 @@ pub struct Clip {
     /// The clip's mean root velocity in root space, metres per second (root motion).
     #[cfg_attr(feature = "serde", serde(default))]
     pub root_velocity: Vec3,
+}
+
+/// [`Clip`]'s fields as read, before [`Clip::validate`]: what serde deserialises a clip through.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+struct ClipFields {
+    schema_version: u32,
+    name: String,
+    gait: Gait,
+    direction: Direction,
+    phases: PhaseCurves,
+    feet: Vec<FootCurves>,
+    #[serde(default)]
+    sync_markers: Vec<SyncMarker>,
+    #[serde(default)]
+    root_velocity: Vec3,
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<ClipFields> for Clip {
+    type Error = ClipError;
+
+    fn try_from(f: ClipFields) -> Result<Self, ClipError> {
+        let clip = Self {
+            schema_version: f.schema_version,
+            name: f.name,
+            gait: f.gait,
+            direction: f.direction,
+            phases: f.phases,
+            feet: f.feet,
+            sync_markers: f.sync_markers,
+            root_velocity: f.root_velocity,
+        };
+        clip.validate()?;
+        Ok(clip)
+    }
 }
 
 /// Why a clip is not usable.
@@ -229,6 +270,20 @@ impl Clip {
             return Err(ClipError::NonFiniteRootVelocity);
         }
         Ok(())
+    }
+
+    /// Reads a clip in the binary format ([`binary`]), validated.
+    ///
+    /// # Errors
+    /// [`binary::BinaryClipError`] naming the byte offset of what is wrong.
+    pub fn from_binary(bytes: &[u8]) -> Result<Self, binary::BinaryClipError> {
+        binary::decode(bytes)
+    }
+
+    /// The clip in the binary format ([`binary`]): about a tenth of its pretty JSON.
+    #[must_use]
+    pub fn to_binary(&self) -> Vec<u8> {
+        binary::encode(self)
     }
 
     /// Clip length, seconds.
