@@ -39,7 +39,7 @@ step "clippy, warnings denied"
 cargo clippy --workspace --all-targets -- -D warnings
 
 step "docs: every public item documented, no rustdoc warnings"
-RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core --no-deps
+RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core -p curve-bake --no-deps
 
 step "core without obvhs (the no_std BVH builder), on the host"
 cargo test -p predict-core --no-default-features --features std
@@ -48,14 +48,22 @@ step "benchmarks compile"
 # The viewer has no benchmarks; leaving it out saves a release build of wgpu and egui.
 cargo bench --workspace --exclude viewer --no-run
 
-step "tests"
-cargo test --workspace --exclude predict-tests
+step "a new project's view: predict-core and curve-bake packaged, depended on from outside"
+# Fresh resolutions (the newest versions, then the lowest our manifests allow) in a temporary
+# directory without our Cargo.lock; see the script.
+bash scripts/downstream.sh
+
+step "build every test (one feature set for the whole workspace)"
+cargo test --workspace --no-run
 
 step "viewer: the windowed app under Xvfb for a few seconds (smoke test)"
-# The binary the viewer's CLI tests just built; it closes itself after --quit-after seconds and
-# fails if the window, the wgpu surface or a frame fails.
+# The binary the build above made for the viewer's CLI tests; it closes itself after
+# --quit-after seconds and fails if the window, the wgpu surface or a frame fails.
 timeout 120 xvfb-run -a -s "-screen 0 1280x800x24" target/debug/viewer --quit-after 4
 
-# The end-to-end suites last (without doc tests: that crate has none), so the closing summary
-# lines are theirs.
-cargo test -p predict-tests --tests
+step "the predict-core example (built with the tests above)"
+target/debug/examples/walk | tail -n 3
+
+step "tests"
+# Last, so the closing lines are cargo's own test summaries.
+cargo test --workspace
