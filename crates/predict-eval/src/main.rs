@@ -20,7 +20,8 @@ OPTIONS:
     --fps LIST          frame rates, comma-separated (default: 30,60,144)
     --duration SECONDS  simulated time per run (default: what keeps the character on the path)
     --json PATH         also write every run as one JSON document
-    --markdown          print the table as Markdown (as in BENCHMARKS.md)
+    --markdown          print the table as Markdown (as in BENCHMARKS.md): a row per scene
+                        and rate, each metric as predictive / reactive
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
                         generated biped (repeatable); each take plays once over each scene
                         (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
@@ -239,10 +240,7 @@ fn main() -> ExitCode {
     let config = character.config();
     let mut runs = Vec::new();
     if args.markdown {
-        println!(
-            "| scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |"
-        );
-        println!("|{}", "---|".repeat(14));
+        print_markdown_header(&["scenario"]);
     } else {
         println!(
             "{:<32} {:>4} {:<10} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7} {:>9} {:>8} {:>8} {:>5}",
@@ -272,6 +270,7 @@ fn main() -> ExitCode {
         };
         for &fps in &args.fps {
             let mut pair = Vec::new();
+            let mut rows = Vec::new();
             for mode in [Mode::Reactive, Mode::Predictive] {
                 let run = match simulate(
                     &terrain,
@@ -289,19 +288,15 @@ fn main() -> ExitCode {
                     }
                 };
                 let m = measure(&run, &terrain, &config);
-                if args.markdown {
-                    print_markdown_row(
-                        &scene.name,
-                        fps,
-                        mode,
-                        &m,
-                        run.prediction_queries + run.reactive_traces,
-                    );
-                } else {
+                if !args.markdown {
                     print_row(&scene.name, fps, mode, &m);
                 }
                 runs.push(run_json(&scene.name, &character.name, mode, fps, &m, &run));
+                rows.push((m, run.prediction_queries + run.reactive_traces));
                 pair.push(run);
+            }
+            if args.markdown {
+                print_markdown_pair(&[&scene.name], fps, &rows[1], &rows[0]);
             }
             if let Some(dir) = &args.plot {
                 let path = dir.join(format!("{}_{fps}hz.png", scene.name));
@@ -334,7 +329,7 @@ fn finish(args: &Args, runs: Vec<serde_json::Value>) -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// One run as the JSON document of issue #6 has it, plus the query counts.
+/// One run as the JSON document (`--json`) has it: its metrics and the query counts.
 fn run_json(
     scenario: &str,
     character: &str,
@@ -411,22 +406,64 @@ fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
     );
 }
 
-fn print_markdown_row(name: &str, fps: u32, mode: Mode, m: &Metrics, queries: u64) {
+/// The Markdown table's header: the `keys` columns, then each metric as "predictive / reactive".
+fn print_markdown_header(keys: &[&str]) {
+    const METRICS: [&str; 11] = [
+        "pen. max mm",
+        "pen. >5 mm %",
+        "swing coll. frames",
+        "min swing clear. cm",
+        "stance float max mm",
+        "skating",
+        "pelvis jerk RMS m/s³",
+        "landing err. p95 cm",
+        "reaction lead ms",
+        "over-reach frames",
+        "terrain queries",
+    ];
+    println!("| {} | fps | {} |", keys.join(" | "), METRICS.join(" | "));
+    println!("|{}", "---|".repeat(keys.len() + 1 + METRICS.len()));
+}
+
+/// One Markdown row: `keys`, the rate, then each metric as "predictive / reactive" (the
+/// landing error is the prediction's alone).
+fn print_markdown_pair(
+    keys: &[&str],
+    fps: u32,
+    (p, p_queries): &(Metrics, u64),
+    (r, r_queries): &(Metrics, u64),
+) {
     let opt = |v: Option<f64>, d: usize| v.map_or_else(|| "–".to_string(), |x| format!("{x:.d$}"));
-    println!(
-        "| {name} | {fps} | {} | {:.1} | {:.2} | {} | {:.2} | {:.1} | {:.3} | {:.1} | {} | {} | {} | {queries} |",
-        mode.name(),
-        m.penetration_max_mm,
-        m.penetration_frames_over_5mm_pct,
-        m.swing_collision_frames,
-        m.min_swing_clearance_cm,
-        m.stance_float_max_mm,
-        m.skating_ratio,
-        m.pelvis_jerk_rms,
-        opt(m.landing_error_cm_p95, 2),
-        opt(m.reaction_lead_ms, 0),
-        m.over_reach_frames
-    );
+    let cells = [
+        format!("{:.1} / {:.1}", p.penetration_max_mm, r.penetration_max_mm),
+        format!(
+            "{:.2} / {:.2}",
+            p.penetration_frames_over_5mm_pct, r.penetration_frames_over_5mm_pct
+        ),
+        format!(
+            "{} / {}",
+            p.swing_collision_frames, r.swing_collision_frames
+        ),
+        format!(
+            "{:.2} / {:.2}",
+            p.min_swing_clearance_cm, r.min_swing_clearance_cm
+        ),
+        format!(
+            "{:.1} / {:.1}",
+            p.stance_float_max_mm, r.stance_float_max_mm
+        ),
+        format!("{:.3} / {:.3}", p.skating_ratio, r.skating_ratio),
+        format!("{:.1} / {:.1}", p.pelvis_jerk_rms, r.pelvis_jerk_rms),
+        opt(p.landing_error_cm_p95, 2),
+        format!(
+            "{} / {}",
+            opt(p.reaction_lead_ms, 0),
+            opt(r.reaction_lead_ms, 0)
+        ),
+        format!("{} / {}", p.over_reach_frames, r.over_reach_frames),
+        format!("{p_queries} / {r_queries}"),
+    ];
+    println!("| {} | {fps} | {} |", keys.join(" | "), cells.join(" | "));
 }
 
 /// The real-data mode: every `--take` over the chosen (or default) scenes, both modes.
@@ -452,10 +489,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
     let config = PredictConfig::default();
     let mut runs = Vec::new();
     if args.markdown {
-        println!(
-            "| take | scenario | fps | mode | pen. max mm | pen. >5 mm % | swing coll. frames | min swing clear. cm | stance float max mm | skating | pelvis jerk RMS m/s³ | landing err. p95 cm | reaction lead ms | over-reach frames | terrain queries |"
-        );
-        println!("|{}", "---|".repeat(15));
+        print_markdown_header(&["take", "scenario"]);
     }
     for path in &args.takes {
         let take = match Take::from_bvh(path) {
@@ -471,6 +505,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             };
             for &fps in &args.fps {
                 let mut pair = Vec::new();
+                let mut rows = Vec::new();
                 for mode in [Mode::Reactive, Mode::Predictive] {
                     let run = match simulate_take(&terrain, &take, mode, fps, &config) {
                         Ok(r) => r,
@@ -480,21 +515,16 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                         }
                     };
                     let m = measure(&run, &terrain, &config);
-                    if args.markdown {
-                        print!("| {} ", take.name);
-                        print_markdown_row(
-                            &scene.name,
-                            fps,
-                            mode,
-                            &m,
-                            run.prediction_queries + run.reactive_traces,
-                        );
-                    } else {
+                    if !args.markdown {
                         print!("{:<24} ", take.name);
                         print_row(&scene.name, fps, mode, &m);
                     }
                     runs.push(run_json(&scene.name, &take.name, mode, fps, &m, &run));
+                    rows.push((m, run.prediction_queries + run.reactive_traces));
                     pair.push(run);
+                }
+                if args.markdown {
+                    print_markdown_pair(&[&take.name, &scene.name], fps, &rows[1], &rows[0]);
                 }
                 if let Some(dir) = &args.plot {
                     let path = dir.join(format!("{}_{}_{fps}hz.png", take.name, scene.name));
