@@ -77,6 +77,7 @@ impl Default for PredictConfig {
 
 /// What is wrong with a configuration field.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ConfigProblem {
     /// NaN or infinite.
     NotFinite,

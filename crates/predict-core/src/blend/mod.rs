@@ -33,6 +33,7 @@ pub const MAX_BLEND_CLIPS: usize = 12;
 
 /// Why blend weights or lengths were refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum BlendError {
     /// No clips were given.
     Empty,

@@ -193,6 +193,7 @@ impl TryFrom<ClipFields> for Clip {
 
 /// Why a clip is not usable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ClipError {
     /// The clip was written by a newer or unknown schema.
     SchemaVersion {

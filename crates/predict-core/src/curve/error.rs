@@ -2,6 +2,7 @@ use core::fmt;
 
 /// Why a list of keys does not make a curve.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum CurveErrorKind {
     /// The curve has no keys.
     Empty,

@@ -2,6 +2,7 @@ use core::fmt;
 
 /// Why a set of foot phases was refused.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum PhaseError {
     /// The clip length is not a positive finite number.
     BadLength(f32),

@@ -31,6 +31,7 @@ pub use solver::{ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose,
 
 /// Why a prediction was not applied; the foot falls back to reactive IK smoothly.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Rejection {
     /// The landing sweep found no ground within `vertical_trace_height` of the raw landing.
     NoLandingHit,

@@ -175,6 +175,7 @@ impl From<BlendError> for SolveError {
 /// Every step of the last prediction of one foot, for drawing and for tests: read through
 /// [`FootIk::debug`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[non_exhaustive]
 pub struct FootDebug {
     /// Raw landing ankle of the last prediction, world space.
     pub raw_landing: Option<Vec3>,
@@ -197,6 +198,7 @@ pub struct FootDebug {
 // small per-foot fields first, then the three target records, each with a biped's part first.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C)]
+#[non_exhaustive]
 pub struct FrameOutput {
     /// Weight of prediction in the final targets, per foot.
     pub predict_alpha: [f32; MAX_FEET],

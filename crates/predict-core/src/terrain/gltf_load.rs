@@ -12,6 +12,7 @@ use super::{TerrainError, TriangleTerrain};
 /// Why a glTF file gave no terrain. Every variant names the file; mesh problems name the mesh
 /// and primitive.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum GltfTerrainError {
     /// The file could not be read or parsed as glTF.
     Read {

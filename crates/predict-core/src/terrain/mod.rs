@@ -232,6 +232,7 @@ pub trait Terrain {
 
 /// Why a terrain or a query was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum TerrainError {
     /// Vertex `index` has a NaN or infinite coordinate.
     NonFiniteVertex {
