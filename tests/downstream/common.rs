@@ -51,6 +51,7 @@ pub fn walk_clip() -> Clip {
         feet: vec![foot(0.1, 0.0), foot(-0.1, 0.5)],
         sync_markers: Vec::new(),
         root_velocity: Vec3::new(0.0, 0.0, SPEED),
+        root_motion: predict_core::clip::RootMotion::constant(Vec3::Z * SPEED, 1.0, 0.9),
     };
     clip.validate().expect("a valid clip");
     clip
@@ -123,6 +124,7 @@ pub fn walk<T: Terrain + ?Sized>(clip: &Clip, terrain: &T, seconds: f32) -> (Vec
                     legs: &legs,
                     run_weight: 0.0,
                     moving: true,
+                    root_prediction: Default::default(),
                 },
                 terrain,
                 &config,

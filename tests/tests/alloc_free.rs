@@ -92,6 +92,7 @@ fn foot_ik_update_never_allocates() {
             legs,
             run_weight: 0.2,
             moving: true,
+            root_prediction: Default::default(),
         };
         let out = ik.update(&input, &terrain, &config).unwrap();
         lifts += (0..2).filter(|&f| out.lifted_off(f)).count();
@@ -158,6 +159,7 @@ fn a_crowd_frame_allocates_only_the_first_time() {
                         legs,
                         run_weight: 0.0,
                         moving: true,
+                        root_prediction: Default::default(),
                     }
                 },
                 &terrain,

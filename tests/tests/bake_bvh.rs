@@ -49,10 +49,15 @@ fn bandai_takes_have_alternating_plausible_phases() {
                 w[0].1, w[0].0, w[1].0
             );
         }
+        // Swings the take's ends cut (a foot in the air at its first frame, or not down again
+        // by its last) are swings too, but hold no whole step.
+        let length = baked.clip.length();
+        let cut =
+            |s: &curve_bake::phase::DetectedSwing| s.lift_off <= 0.0 || s.landing >= length - 1e-3;
         for (foot, swings) in baked.report.swings.iter().enumerate() {
             // Walking swings take 30–50 % of the foot's cycle (lift-off to next lift-off).
             if baked.clip.gait == predict_core::clip::Gait::Walk {
-                for w in swings.windows(2) {
+                for w in swings.windows(2).filter(|w| !cut(&w[0]) && !cut(&w[1])) {
                     let cycle = w[1].lift_off - w[0].lift_off;
                     let share = (w[0].landing - w[0].lift_off) / cycle;
                     assert!(
@@ -64,7 +69,7 @@ fn bandai_takes_have_alternating_plausible_phases() {
             }
             // At every detected landing the foot (heel or toe, whichever strikes) is within 2 cm
             // of its lowest height.
-            for s in swings {
+            for s in swings.iter().filter(|s| !cut(s)) {
                 let heel =
                     baked.clip.ankle_root_space(foot, s.landing).y - baked.lowest_ankle[foot];
                 let toe = baked.clip.toe_root_space(foot, s.landing).y - baked.lowest_toe[foot];
@@ -85,9 +90,17 @@ fn bandai_takes_have_alternating_plausible_phases() {
                 );
             }
         }
-        // Root motion is extracted as velocity: the walks travel about 1–1.5 m/s.
+        // The root's mean velocity: the walks travel about 1–1.5 m/s; and its motion over the
+        // whole take is that velocity over its length.
         let speed = baked.clip.root_velocity.length();
         assert!(speed > 0.5, "{name}: root speed {speed}");
+        let whole = baked.clip.root_motion(0.0, length);
+        let mean = baked.clip.root_velocity * length;
+        assert!(
+            (whole.translation - glam_flat(mean)).length() < 0.05 * mean.length().max(1.0),
+            "{name}: root motion {:?} against the mean velocity's {mean}",
+            whole.translation
+        );
     }
 }
 
@@ -173,4 +186,9 @@ fn bad_input_names_the_file_and_keeps_earlier_outputs() {
         1,
         "no partial outputs"
     );
+}
+
+/// `v` on the ground plane.
+fn glam_flat(v: predict_core::glam::Vec3) -> predict_core::glam::Vec3 {
+    predict_core::glam::Vec3::new(v.x, 0.0, v.z)
 }

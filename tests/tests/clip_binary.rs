@@ -60,8 +60,15 @@ fn binary_clips_round_trip_exactly_and_are_compact() {
 fn damaged_binary_clips_are_refused_with_the_place() {
     let clip = &clips()[1];
     let bytes = encode(clip);
+    // Cut inside the last curve (the root height's): its count or its key asks for bytes that
+    // are not there, and the message says where.
     let e = decode(&bytes[..bytes.len() - 3]).unwrap_err();
-    assert!(e.contains("truncated at byte"), "{e}");
+    assert!(
+        e.contains("truncated at byte") || e.contains("runs past the end"),
+        "{e}"
+    );
+    let e = decode(&bytes[..bytes.len() / 2]).unwrap_err();
+    assert!(e.contains("byte "), "{e}");
     let mut extra = bytes.clone();
     extra.push(0);
     assert!(decode(&extra).unwrap_err().contains("after the clip's end"));
@@ -92,4 +99,16 @@ proptest! {
             prop_assert!(c.validate().is_ok());
         }
     }
+}
+
+#[test]
+fn an_older_format_is_refused_with_the_way_to_update_it() {
+    let clip = &clips()[1];
+    let mut old = encode(clip);
+    old[8..12].copy_from_slice(&1u32.to_le_bytes());
+    let e = decode(&old).unwrap_err();
+    assert!(
+        e.contains("format 1") && e.contains("bake the clip again"),
+        "{e}"
+    );
 }

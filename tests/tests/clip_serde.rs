@@ -37,6 +37,7 @@ fn clip() -> Clip {
             SyncMarker { foot: 1, time: 0.7 },
         ],
         root_velocity: Vec3::new(0.0, 0.0, 1.4),
+        root_motion: predict_core::clip::RootMotion::constant(Vec3::new(0.0, 0.0, 1.4), 0.8, 0.9),
     }
 }
 
@@ -101,4 +102,45 @@ fn config_serde_defaults_missing_fields_and_refuses_unknown() {
         serde_json::from_str::<PredictConfig>(&json).unwrap(),
         PredictConfig::default()
     );
+}
+
+/// A clip of the first schema (no root motion) is refused for its version, with what to do.
+#[test]
+fn a_clip_of_an_older_schema_is_refused_with_the_way_to_update_it() {
+    let mut json: serde_json::Value = serde_json::to_value(clip()).unwrap();
+    json["schema_version"] = 1.into();
+    json.as_object_mut().unwrap().remove("root_motion");
+    let err = serde_json::from_value::<Clip>(json)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("schema version 1") && err.contains("bake the clip again"),
+        "{err}"
+    );
+    // This schema without its root motion is refused by name.
+    let mut json: serde_json::Value = serde_json::to_value(clip()).unwrap();
+    json.as_object_mut().unwrap().remove("root_motion");
+    let err = serde_json::from_value::<Clip>(json)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("root_motion"), "{err}");
+}
+
+/// `Clip::root_motion` follows the clip's root: a looping clip through its seam, a take clamped
+/// to its length; a translation off the ground is refused.
+#[test]
+fn a_clips_root_motion_wraps_when_it_loops() {
+    let mut c = clip();
+    c.validate().unwrap();
+    // 0.8 s at 1.4 m/s a cycle: from 0.6 s to 0.2 s is 0.4 s on, through the seam.
+    let d = c.root_motion(0.6, 0.2);
+    assert!((d.translation.z - 0.56).abs() < 1e-5, "{d:?}");
+    let d = c.root_motion(0.0, 2.0);
+    assert!((d.translation.z - 2.8).abs() < 1e-4, "{d:?}");
+    c.root_motion.translation = Vec3Curve::new(vec![
+        Key::linear(0.0, Vec3::ZERO),
+        Key::linear(0.8, Vec3::Y),
+    ])
+    .unwrap();
+    assert_eq!(c.validate(), Err(ClipError::RootMotionOffGround));
 }

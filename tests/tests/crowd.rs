@@ -64,6 +64,7 @@ impl Frame {
             legs: &self.legs,
             run_weight: 0.0,
             moving: true,
+            root_prediction: Default::default(),
         }
     }
 }

@@ -60,6 +60,7 @@ fn walk_frames_with_input(
             legs: &legs,
             run_weight: 0.0,
             moving: true,
+            root_prediction: Default::default(),
         };
         ik.update(&input, terrain, &config_at(k)).unwrap();
         each(k, &ik, &input);
@@ -395,6 +396,7 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         feet,
         sync_markers: vec![],
         root_velocity: Vec3::Z * speed,
+        root_motion: predict_core::clip::RootMotion::constant(Vec3::Z * speed, length, 0.5),
     };
     let terrain = scenes::bumps(5, 0.6, 2).terrain().unwrap();
     let config = PredictConfig::default()
@@ -427,6 +429,7 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
             legs: &legs,
             run_weight: 0.0,
             moving: true,
+            root_prediction: Default::default(),
         };
         let out = *ik.update(&input, &terrain, &config).unwrap();
         assert_eq!(out.targets.feet().len(), 4);

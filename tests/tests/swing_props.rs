@@ -103,7 +103,7 @@ proptest! {
             let input = FrameInput {
                 dt: if k == 0 { 0.0 } else { 1.0 / fps }, root_position: root_at(t), root_rotation: Quat::IDENTITY,
                 root_velocity: Vec3::Z * 1.4, yaw_rate: 0.0, clips: &clips, weights: &[1.0],
-                times: ClipTimes::PerClip(&times), legs: &legs, run_weight: 0.0, moving: true,
+                times: ClipTimes::PerClip(&times), legs: &legs, run_weight: 0.0, moving: true, root_prediction: Default::default(),
             };
             let out = *ik.update(&input, &terrain, &config).unwrap();
             for f in 0..2 {

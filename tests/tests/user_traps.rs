@@ -50,6 +50,7 @@ fn walk_input<'a>(
         legs,
         run_weight: 0.0,
         moving: true,
+        root_prediction: Default::default(),
     }
 }
 

@@ -3,14 +3,14 @@
 use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
-use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
-use predict_core::curve::{Key, Vec3Curve};
+use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait, RootMotion};
+use predict_core::curve::{FloatCurve, Key, Vec3Curve};
 use predict_core::phase::{FootSwing, PhaseCurves, PhasePlacement};
 
 use crate::BakeError;
 use crate::bones::{BoneMap, MappingFile};
 use crate::import::bvh::{Bvh, CENTIMETRES};
-use crate::phase::{ContactThresholds, PhaseReport, contacts, loop_contacts, swings};
+use crate::phase::{ContactThresholds, PhaseReport, contacts, loop_contacts, swings, take_swings};
 
 /// How to bake.
 #[derive(Clone, Debug, PartialEq)]
@@ -121,10 +121,12 @@ pub fn classify(name: &str) -> (Gait, Direction) {
 }
 
 /// Bakes a BVH take: root-relative ankle and toe curves at every frame, foot phases detected
-/// from the motion (every step of the take; the clip does not loop), root motion as velocity.
+/// from the motion (every step of the take; the clip does not loop), and the root's motion.
 ///
-/// The root is the hips projected onto the ground (the take's floor, `y = 0`), facing the
-/// take's mean hip heading (+Z forward, +X left).
+/// The root is the hips projected onto the ground (the take's floor, `y = 0`), heading the way
+/// the hips face, averaged over about a stride (+Z forward, +X left); its motion relative to
+/// the take's start is the clip's [`RootMotion`], and the foot curves are relative to it at
+/// each frame, so a root played by that motion puts the feet where the take has them.
 ///
 /// # Errors
 /// [`BakeError`] for an unreadable or malformed file, missing joints, or a take in which no
@@ -394,7 +396,6 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
     }
     let forward = forward.try_normalize().unwrap_or(Vec3::Z);
     let yaw = forward.x.atan2(forward.z);
-    let to_root = Quat::from_rotation_y(-yaw);
     let root_at = |p: &[(Vec3, Quat)]| {
         let h = p[bones.pelvis].0;
         Vec3::new(h.x, 0.0, h.z)
@@ -406,14 +407,29 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         thigh: mean(poses, |p| p[l.hip].0.distance(p[l.knee].0)),
         shin: mean(poses, |p| p[l.knee].0.distance(p[l.ankle].0)),
     };
+    // Thresholds are for a human leg (hip to ankle about 0.85 m) and scale with the leg.
+    let scale = ((legs.thigh + legs.shin) / 0.85).clamp(0.1, 10.0);
+    let travel = root_at(&poses[poses.len() - 1]) - root_at(&poses[0]);
+    let looping = travel.length() < 0.1 * scale;
+    // The root's heading at each sample: an in-place loop keeps its mean (the sway of its steps
+    // is not a turn); a take turns as its hips do, smoothed over about a stride.
+    let headings: Vec<f32> = if looping {
+        vec![yaw; poses.len()]
+    } else {
+        smoothed_headings(poses, l.hip, r.hip, dt, HEADING_WINDOW)
+    };
+    let to_root_at = |f: usize| Quat::from_rotation_y(-headings[f]);
+    // The root on the ground at each sample, under the hips (the legs hang from them; a root
+    // off their path would leave the clip's legs a reach they do not have).
+    let roots: Vec<Vec3> = poses.iter().map(|p| root_at(p)).collect();
     let limbs: Vec<Limb> = bones
         .feet
         .iter()
         .map(|leg| {
             let mut hip = Vec3::ZERO;
             let mut bend = 0.0;
-            for p in poses {
-                hip += to_root * (p[leg.hip].0 - root_at(p));
+            for (f, p) in poses.iter().enumerate() {
+                hip += to_root_at(f) * (p[leg.hip].0 - roots[f]);
                 let mid = (p[leg.hip].0 + p[leg.ankle].0) * 0.5;
                 bend += (p[leg.knee].0 - mid).dot(forward);
             }
@@ -450,8 +466,6 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
             (ankle, toe)
         })
         .collect();
-    // Thresholds are for a human leg (hip to ankle about 0.85 m) and scale with the leg.
-    let scale = ((legs.thigh + legs.shin) / 0.85).clamp(0.1, 10.0);
     // The ground under planted feet: zero for a take with root motion, the backward slide of
     // the stance feet for an in-place loop.
     let mut planted = Vec::new();
@@ -464,9 +478,14 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
             }
         }
     }
-    let ground = median_xz(&mut planted);
-    let travel = root_at(&poses[poses.len() - 1]) - root_at(&poses[0]);
-    let looping = travel.length() < 0.1 * scale;
+    // A take carries its travel in its root motion: its planted feet stand still on the
+    // ground (a median of their slips would read the slow frames of a heel strike as a
+    // moving floor).
+    let ground = if looping {
+        median_xz(&mut planted)
+    } else {
+        Vec3::ZERO
+    };
     // An in-place loop's stance feet often slide unevenly, so there contact is by height alone.
     let thresholds = ContactThresholds {
         height: options.thresholds.height * scale,
@@ -495,14 +514,14 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
             // The last sample repeats the first.
             looping_swings(&c[..c.len() - 1], dt, options.thresholds.min_swing)
         } else {
-            swings(&c, dt, options.thresholds.min_swing)
+            take_swings(&c, ankle_w, dt, options.thresholds.min_swing, 0.1 * scale)
         };
         report.swings.push(found);
         let rel = |w: &[Vec3]| -> Vec<Key<Vec3>> {
             poses
                 .iter()
                 .enumerate()
-                .map(|(f, p)| Key::linear(f as f32 * dt, to_root * (w[f] - root_at(p))))
+                .map(|(f, _)| Key::linear(f as f32 * dt, to_root_at(f) * (w[f] - roots[f])))
                 .collect()
         };
         let ankle = rel(ankle_w);
@@ -639,7 +658,20 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
         phases,
         feet,
         sync_markers: Vec::new(),
-        root_velocity: to_root * (travel / length.max(1e-6) - ground),
+        root_velocity: to_root_at(0) * (travel / length.max(1e-6) - ground),
+        root_motion: root_motion(
+            poses,
+            &headings,
+            dt,
+            &roots,
+            |p| p[bones.pelvis].0.y,
+            looping.then(|| to_root_at(0) * (travel / length.max(1e-6) - ground)),
+            length,
+        )
+        .map_err(|message| BakeError::Phases {
+            path: path.to_path_buf(),
+            message,
+        })?,
     };
     clip.validate().map_err(|e| BakeError::Phases {
         path: path.to_path_buf(),
@@ -659,6 +691,102 @@ fn bake_sampled(s: &Sampled<'_>, options: &BakeOptions) -> Result<Baked, BakeErr
 
 /// Joint world transforms of one frame.
 type Pose = [(Vec3, Quat)];
+
+/// Seconds either side of a sample over which a take's heading is averaged: about half a
+/// walking stride, so a step's sway of the hips is not taken for a turn.
+const HEADING_WINDOW: f32 = 0.5;
+
+/// Each sample's heading (yaw of the hips' forward, left hip minus right hip crossed with up),
+/// unwrapped, then averaged over `window` seconds either side.
+fn smoothed_headings(
+    poses: &[Vec<(Vec3, Quat)>],
+    left_hip: usize,
+    right_hip: usize,
+    dt: f32,
+    window: f32,
+) -> Vec<f32> {
+    let mut raw: Vec<f32> = Vec::with_capacity(poses.len());
+    for p in poses {
+        let left = p[left_hip].0 - p[right_hip].0;
+        let forward = Vec3::new(left.x, 0.0, left.z).cross(Vec3::Y);
+        let mut yaw = forward.x.atan2(forward.z);
+        if let Some(&prev) = raw.last() {
+            // Unwrapped: the nearest turn of this angle to the last.
+            yaw += (prev - yaw + core::f32::consts::PI).div_euclid(core::f32::consts::TAU)
+                * core::f32::consts::TAU;
+        }
+        raw.push(yaw);
+    }
+    let half = (window / dt.max(1e-6)).round() as usize;
+    // Running sums make the average of each window one subtraction.
+    let mut sums = Vec::with_capacity(raw.len() + 1);
+    sums.push(0.0f64);
+    for &y in &raw {
+        sums.push(sums[sums.len() - 1] + f64::from(y));
+    }
+    (0..raw.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(raw.len()));
+            ((sums[b] - sums[a]) / (b - a) as f64) as f32
+        })
+        .collect()
+}
+
+/// The root motion of a clip sampled every `dt`: the root (`roots`, on the ground) relative
+/// to its place and `headings[0]` at the start, its yaw relative to that, and `height` above
+/// its ground. A looping clip's translation is the constant `loop_velocity` (root space), the
+/// speed its stance feet slide back.
+fn root_motion(
+    poses: &[Vec<(Vec3, Quat)>],
+    headings: &[f32],
+    dt: f32,
+    roots: &[Vec3],
+    height: impl Fn(&Pose) -> f32,
+    loop_velocity: Option<Vec3>,
+    length: f32,
+) -> Result<RootMotion, String> {
+    let start = roots[0];
+    let to_start = Quat::from_rotation_y(-headings[0]);
+    let time = |f: usize| f as f32 * dt;
+    let heights = FloatCurve::new(
+        poses
+            .iter()
+            .enumerate()
+            .map(|(f, p)| Key::linear(time(f), height(p)))
+            .collect(),
+    )
+    .map_err(|e| format!("root height: {e}"))?;
+    if let Some(v) = loop_velocity {
+        return Ok(RootMotion {
+            height: heights,
+            ..RootMotion::constant(v, length, 0.0)
+        });
+    }
+    let translation = Vec3Curve::new(
+        roots
+            .iter()
+            .enumerate()
+            .map(|(f, &r)| {
+                let d = to_start * (r - start);
+                Key::linear(time(f), Vec3::new(d.x, 0.0, d.z))
+            })
+            .collect(),
+    )
+    .map_err(|e| format!("root translation: {e}"))?;
+    let yaw = FloatCurve::new(
+        headings
+            .iter()
+            .enumerate()
+            .map(|(f, &h)| Key::linear(time(f), h - headings[0]))
+            .collect(),
+    )
+    .map_err(|e| format!("root yaw: {e}"))?;
+    Ok(RootMotion {
+        translation,
+        yaw,
+        height: heights,
+    })
+}
 
 /// The mean of `f` over every frame's pose.
 fn mean(poses: &[Vec<(Vec3, Quat)>], f: impl Fn(&Pose) -> f32) -> f32 {

@@ -278,6 +278,27 @@ fn print_inspection(f: &std::path::Path, b: &curve_bake::Baked) {
         "  root velocity (root space) {:.2} m/s",
         b.clip.root_velocity
     );
+    let whole = b.clip.root_motion(0.0, b.clip.length());
+    let heights = b.clip.root_motion.height.keys();
+    let (low, high) = heights
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), k| {
+            (l.min(k.value), h.max(k.value))
+        });
+    println!(
+        "  root motion: {:.2} m along [{:.2}, {:.2}], turning {:.0}°{}; root height {:.2}-{:.2} m",
+        whole.translation.length(),
+        whole.translation.x,
+        whole.translation.z,
+        whole.turn.to_degrees(),
+        if b.clip.phases.is_looping() {
+            " (an in-place loop: its stance feet's slide)"
+        } else {
+            ""
+        },
+        low,
+        high
+    );
     let names = ["left", "right", "front left", "front right"];
     for (foot, swings) in b.report.swings.iter().enumerate() {
         let side = names.get(foot).copied().unwrap_or("other");

@@ -36,7 +36,7 @@ fn cli_bake_and_inspect() {
         .output()
         .unwrap();
     assert!(inspect.status.success());
-    assert!(String::from_utf8_lossy(&inspect.stdout).contains("left foot: 5 swings"));
+    assert!(String::from_utf8_lossy(&inspect.stdout).contains("left foot: 7 swings"));
     let bake = std::process::Command::new(exe)
         .args(["bake", "--out"])
         .arg(&dir)

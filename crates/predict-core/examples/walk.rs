@@ -17,7 +17,7 @@ use std::process::ExitCode;
 use predict_core::clip::Clip;
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, RootPrediction};
 use predict_core::terrain::{Ray, Terrain, load_gltf_terrain};
 
 fn main() -> ExitCode {
@@ -87,6 +87,9 @@ fn run() -> Result<(), Box<dyn Error>> {
                 legs: &legs,
                 run_weight: 0.0,
                 moving: true,
+                // Where the root will be at landing: by velocity, the clips' root motion or a
+                // trajectory the game knows (RootPrediction::RootMotion, ::Trajectory(&points)).
+                root_prediction: RootPrediction::Velocity,
             },
             &terrain,
             &config,

@@ -5,7 +5,7 @@
 //! speed and stays planted in the world. Swings follow rule (a): each foot swings for half the
 //! cycle, the left lifting at [`LEFT_LIFT_FRACTION`] of every clip (rule (c)).
 
-use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait};
+use predict_core::clip::{CLIP_SCHEMA_VERSION, Clip, Direction, FootCurves, Gait, RootMotion};
 use predict_core::curve::{Key, Vec3Curve};
 use predict_core::glam::Vec3;
 use predict_core::ik::{TwoBone, solve_two_bone};
@@ -183,6 +183,7 @@ pub fn make_clip(rig: &Rig, p: &GaitParams, direction: Direction) -> Clip {
         feet,
         sync_markers: Vec::new(),
         root_velocity: dir * p.speed,
+        root_motion: RootMotion::constant(dir * p.speed, p.cycle, rig.hip_height),
     }
 }
 
@@ -239,6 +240,7 @@ pub fn make_stand(feet: &[(Vec3, Vec3)]) -> Clip {
             .collect(),
         sync_markers: Vec::new(),
         root_velocity: Vec3::ZERO,
+        root_motion: RootMotion::constant(Vec3::ZERO, length, 0.0),
     }
 }
 

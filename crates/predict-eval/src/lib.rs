@@ -14,6 +14,7 @@
 //! - [`plot`]: PNG plots of sole and pelvis heights, reactive against predictive.
 //! - [`metrics`]: penetration, swing collisions, float, skating, pelvis jerk, landing error,
 //!   reaction lead and over-reach.
+//! - [`trace`]: a per-frame CSV of a run (`predict-eval --trace FILE.csv`).
 
 pub mod character_glb;
 pub mod export;
@@ -22,6 +23,7 @@ pub mod metrics;
 pub mod plot;
 pub mod scenes;
 pub mod sim;
+pub mod trace;
 
 use predict_core::clip::Direction;
 use predict_core::terrain::{TerrainError, TriangleTerrain};

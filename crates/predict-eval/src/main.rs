@@ -4,10 +4,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use predict_core::config::PredictConfig;
 use predict_eval::metrics::{Metrics, measure};
 use predict_eval::scenes::{self, Scene};
-use predict_eval::sim::{Character, Mode, Schedule, Take, simulate, simulate_take};
+use predict_eval::sim::{Character, Mode, Schedule, Take, TakePrediction, simulate, simulate_take};
 
 const HELP: &str = "\
 predict-eval: predictive versus reactive foot IK on generated scenarios
@@ -20,11 +19,17 @@ OPTIONS:
     --fps LIST          frame rates, comma-separated (default: 30,60,144)
     --duration SECONDS  simulated time per run (default: what keeps the character on the path)
     --json PATH         also write every run as one JSON document
+    --trace PATH        also write every run's frames as CSV: per foot and frame its animated
+                        and solved ankle, swing state, foot box gap to the ground (negative:
+                        penetration), predicted landing, root and pelvis heights
     --markdown          print the table as Markdown (as in BENCHMARKS.md): a row per scene
                         and rate, each metric as predictive / reactive
     --take FILE.bvh     play this motion-capture take (baked on the fly) instead of the
-                        generated biped (repeatable); each take plays once over each scene
-                        (default scenes: flat, stairs up/down 15 cm, bumps, a 20 cm box)
+                        generated biped (repeatable); each take plays once over each scene by
+                        its own root motion, placed so that it crosses the scene's obstacle
+                        (default scenes: flat, stairs up/down 15 cm, stairs up 18 cm, slopes
+                        up/down 20°, bumps, a 20 cm box): reactive IK, prediction from the
+                        take's root motion, prediction from the velocity, and the raw take
     --character PATH    a glTF biped or quadruped (.glb/.gltf) instead of the generated one,
                         its walk and run animations baked on the fly (see curve-bake), or a
                         folder of baked clips (curve-bake bake --out DIR); over every scene
@@ -48,6 +53,7 @@ struct Args {
     fps: Vec<u32>,
     duration: Option<f32>,
     json: Option<PathBuf>,
+    trace: Option<PathBuf>,
     list: bool,
     markdown: bool,
     takes: Vec<PathBuf>,
@@ -65,6 +71,7 @@ fn parse() -> Result<Option<Args>, String> {
         fps: vec![30, 60, 144],
         duration: None,
         json: None,
+        trace: None,
         list: false,
         markdown: false,
         takes: Vec::new(),
@@ -108,6 +115,7 @@ fn parse() -> Result<Option<Args>, String> {
                 );
             }
             "--json" => a.json = Some(PathBuf::from(value("--json")?)),
+            "--trace" => a.trace = Some(PathBuf::from(value("--trace")?)),
             "--list" => a.list = true,
             "--markdown" => a.markdown = true,
             "--take" => a.takes.push(PathBuf::from(value("--take")?)),
@@ -239,6 +247,7 @@ fn main() -> ExitCode {
     };
     let config = character.config();
     let mut runs = Vec::new();
+    let mut trace = String::new();
     if args.markdown {
         print_markdown_header(&["scenario"]);
     } else {
@@ -289,9 +298,19 @@ fn main() -> ExitCode {
                 };
                 let m = measure(&run, &terrain, &config);
                 if !args.markdown {
-                    print_row(&scene.name, fps, mode, &m);
+                    print_row(&scene.name, fps, mode.name(), &m);
                 }
                 runs.push(run_json(&scene.name, &character.name, mode, fps, &m, &run));
+                if args.trace.is_some() {
+                    trace.push_str(&predict_eval::trace::rows(
+                        &scene.name,
+                        &character.name,
+                        mode.name(),
+                        &run,
+                        &terrain,
+                        &config,
+                    ));
+                }
                 rows.push((m, run.prediction_queries + run.reactive_traces));
                 pair.push(run);
             }
@@ -307,7 +326,7 @@ fn main() -> ExitCode {
             }
         }
     }
-    finish(&args, runs)
+    finish(&args, runs, &trace)
 }
 
 /// A scene's terrain, or `None` after reporting why it is refused.
@@ -318,8 +337,18 @@ fn scene_terrain(scene: &Scene) -> Option<predict_core::terrain::TriangleTerrain
         .ok()
 }
 
-/// Writes the JSON document when asked for; the exit code of the whole run.
-fn finish(args: &Args, runs: Vec<serde_json::Value>) -> ExitCode {
+/// Writes the JSON document and the trace when asked for; the exit code of the whole run.
+fn finish(args: &Args, runs: Vec<serde_json::Value>, trace: &str) -> ExitCode {
+    if let Some(path) = &args.trace {
+        let tmp = path.with_extension("csv.tmp");
+        let text = format!("{}{trace}", predict_eval::trace::HEADER);
+        if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path)) {
+            let _ = std::fs::remove_file(&tmp);
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        eprintln!("wrote {}", path.display());
+    }
     if let Some(path) = &args.json
         && let Err(e) = write_json(path, runs)
     {
@@ -386,13 +415,13 @@ fn write_plot(
         .and_then(|()| predict_eval::plot::write_plot(path, terrain, &pair[0], &pair[1]))
 }
 
-fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
+fn print_row(name: &str, fps: u32, mode: &str, m: &Metrics) {
     let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.2}"));
     println!(
         "{:<32} {:>4} {:<10} {:>8.1} {:>7.2} {:>6} {:>8.2} {:>8.1} {:>7.3} {:>9.2} {:>8} {:>8} {:>5}",
         name,
         fps,
-        mode.name(),
+        mode,
         m.penetration_max_mm,
         m.penetration_frames_over_5mm_pct,
         m.swing_collision_frames,
@@ -408,6 +437,11 @@ fn print_row(name: &str, fps: u32, mode: Mode, m: &Metrics) {
 
 /// The Markdown table's header: the `keys` columns, then each metric as "predictive / reactive".
 fn print_markdown_header(keys: &[&str]) {
+    print_markdown_header_with(keys, &[]);
+}
+
+/// [`print_markdown_header`] with `extra` columns after the metrics.
+fn print_markdown_header_with(keys: &[&str], extra: &[&str]) {
     const METRICS: [&str; 11] = [
         "pen. max mm",
         "pen. >5 mm %",
@@ -421,17 +455,25 @@ fn print_markdown_header(keys: &[&str]) {
         "over-reach frames",
         "terrain queries",
     ];
-    println!("| {} | fps | {} |", keys.join(" | "), METRICS.join(" | "));
-    println!("|{}", "---|".repeat(keys.len() + 1 + METRICS.len()));
+    let mut columns = METRICS.to_vec();
+    columns.extend_from_slice(extra);
+    println!("| {} | fps | {} |", keys.join(" | "), columns.join(" | "));
+    println!("|{}", "---|".repeat(keys.len() + 1 + columns.len()));
 }
 
 /// One Markdown row: `keys`, the rate, then each metric as "predictive / reactive" (the
 /// landing error is the prediction's alone).
-fn print_markdown_pair(
+fn print_markdown_pair(keys: &[&str], fps: u32, p: &(Metrics, u64), r: &(Metrics, u64)) {
+    print_markdown_pair_with(keys, fps, p, r, &[]);
+}
+
+/// [`print_markdown_pair`] with `extra` cells after the metrics.
+fn print_markdown_pair_with(
     keys: &[&str],
     fps: u32,
     (p, p_queries): &(Metrics, u64),
     (r, r_queries): &(Metrics, u64),
+    extra: &[String],
 ) {
     let opt = |v: Option<f64>, d: usize| v.map_or_else(|| "–".to_string(), |x| format!("{x:.d$}"));
     let cells = [
@@ -463,15 +505,21 @@ fn print_markdown_pair(
         format!("{} / {}", p.over_reach_frames, r.over_reach_frames),
         format!("{p_queries} / {r_queries}"),
     ];
+    let mut cells = cells.to_vec();
+    cells.extend_from_slice(extra);
     println!("| {} | {fps} | {} |", keys.join(" | "), cells.join(" | "));
 }
 
-/// The real-data mode: every `--take` over the chosen (or default) scenes, both modes.
+/// The real-data mode: every `--take` over the chosen (or default) scenes: reactive IK,
+/// prediction from the take's root motion, prediction from the velocity, and the raw take.
 fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
-    const DEFAULT: [&str; 5] = [
+    const DEFAULT: [&str; 8] = [
         "flat",
         "stairs_up_15cm",
         "stairs_down_15cm",
+        "stairs_up_18cm",
+        "slope_up_20deg",
+        "slope_down_20deg",
         "bumps_5cm_60cm_seed2",
         "box_20cm_at_337cm",
     ];
@@ -486,10 +534,17 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             }
         })
         .collect();
-    let config = PredictConfig::default();
     let mut runs = Vec::new();
+    let mut trace = String::new();
     if args.markdown {
-        print_markdown_header(&["take", "scenario"]);
+        print_markdown_header_with(
+            &["take", "scenario"],
+            &[
+                "landing err. p95 cm, velocity prediction",
+                "raw skating",
+                "raw stance float max mm",
+            ],
+        );
     }
     for path in &args.takes {
         let take = match Take::from_bvh(path) {
@@ -499,6 +554,7 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                 return ExitCode::FAILURE;
             }
         };
+        let config = take.config();
         for scene in &scenes {
             let Some(terrain) = scene_terrain(scene) else {
                 return ExitCode::FAILURE;
@@ -506,8 +562,17 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             for &fps in &args.fps {
                 let mut pair = Vec::new();
                 let mut rows = Vec::new();
-                for mode in [Mode::Reactive, Mode::Predictive] {
-                    let run = match simulate_take(&terrain, &take, mode, fps, &config) {
+                for (mode, prediction, label) in [
+                    (Mode::Reactive, TakePrediction::RootMotion, "reactive"),
+                    (Mode::Predictive, TakePrediction::RootMotion, "predictive"),
+                    (
+                        Mode::Predictive,
+                        TakePrediction::Velocity,
+                        "predictive_velocity",
+                    ),
+                    (Mode::Raw, TakePrediction::RootMotion, "raw"),
+                ] {
+                    let run = match simulate_take(&terrain, &take, mode, prediction, fps, &config) {
                         Ok(r) => r,
                         Err(e) => {
                             eprintln!("error: take {} on {}: {e}", take.name, scene.name);
@@ -517,14 +582,40 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
                     let m = measure(&run, &terrain, &config);
                     if !args.markdown {
                         print!("{:<24} ", take.name);
-                        print_row(&scene.name, fps, mode, &m);
+                        print_row(&scene.name, fps, label, &m);
                     }
-                    runs.push(run_json(&scene.name, &take.name, mode, fps, &m, &run));
+                    if args.trace.is_some() {
+                        trace.push_str(&predict_eval::trace::rows(
+                            &scene.name,
+                            &take.name,
+                            label,
+                            &run,
+                            &terrain,
+                            &config,
+                        ));
+                    }
+                    let mut json = run_json(&scene.name, &take.name, mode, fps, &m, &run);
+                    json["mode"] = label.into();
+                    runs.push(json);
                     rows.push((m, run.prediction_queries + run.reactive_traces));
-                    pair.push(run);
+                    if label == "reactive" || label == "predictive" {
+                        pair.push(run);
+                    }
                 }
                 if args.markdown {
-                    print_markdown_pair(&[&take.name, &scene.name], fps, &rows[1], &rows[0]);
+                    let (velocity, raw) = (&rows[2].0, &rows[3].0);
+                    let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), |x| format!("{x:.2}"));
+                    print_markdown_pair_with(
+                        &[&take.name, &scene.name],
+                        fps,
+                        &rows[1],
+                        &rows[0],
+                        &[
+                            opt(velocity.landing_error_cm_p95),
+                            format!("{:.3}", raw.skating_ratio),
+                            format!("{:.1}", raw.stance_float_max_mm),
+                        ],
+                    );
                 }
                 if let Some(dir) = &args.plot {
                     let path = dir.join(format!("{}_{}_{fps}hz.png", take.name, scene.name));
@@ -536,5 +627,5 @@ fn run_takes(args: &Args, all: &[(Scene, Schedule)]) -> ExitCode {
             }
         }
     }
-    finish(args, runs)
+    finish(args, runs, &trace)
 }

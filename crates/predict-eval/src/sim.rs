@@ -8,7 +8,10 @@ use predict_core::clip::{Clip, Direction, Gait};
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::ik::{TwoBone, solve_two_bone};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
+use predict_core::predict::{
+    ClipTimes, FootIk, FrameInput, FrameOutput, LegPose, RootPrediction, SolveError,
+    TrajectoryPoint,
+};
 use predict_core::terrain::{Ray, Terrain, TriangleTerrain};
 
 use crate::gait::{self, GaitParams, Limb, Rig};
@@ -23,15 +26,19 @@ pub enum Mode {
     Reactive,
     /// Prediction, blended with the baseline as SPEC §5 says.
     Predictive,
+    /// No foot IK at all: the animation as it is, on its root (the floor of what the
+    /// animation itself plants).
+    Raw,
 }
 
 impl Mode {
-    /// `reactive` or `predictive`.
+    /// `reactive`, `predictive` or `raw`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Self::Reactive => "reactive",
             Self::Predictive => "predictive",
+            Self::Raw => "raw",
         }
     }
 }
@@ -453,6 +460,13 @@ impl Heading {
 }
 
 impl Schedule {
+    /// Whether the body turns (a slalom or a spin): its path ahead is then handed to the solver
+    /// as a trajectory, where the velocity of the moment would mislead it.
+    #[must_use]
+    pub fn turns(self) -> bool {
+        matches!(self, Self::Slalom { .. } | Self::Spin { .. })
+    }
+
     /// `(move weight, run weight)` at time `t`.
     #[must_use]
     pub fn weights(self, t: f32) -> (f32, f32) {
@@ -716,6 +730,10 @@ pub enum Driver<'a> {
         run_weight: f32,
         /// Travel direction relative to the body.
         heading: Heading,
+        /// The schedule ahead, when the root's path is known beyond this frame: the solver is
+        /// then handed the trajectory it gives ([`RootPrediction::Trajectory`]); otherwise it
+        /// predicts from the velocity.
+        ahead: Option<Schedule>,
     },
     /// A baked take.
     Take(&'a Take),
@@ -755,7 +773,29 @@ pub struct Walker {
     progress: f32,
     travelled: Vec3,
     predicted: [Option<Vec3>; MAX_FEET],
+    /// Where a take's root starts (its placement on the scene's path).
+    take_origin: Vec3,
+    /// What a take's lift-offs predict the root from.
+    take_prediction: TakePrediction,
 }
+
+/// What the solver predicts a take's root from at each lift-off.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TakePrediction {
+    /// The take's own root motion over the remaining swing ([`RootPrediction::RootMotion`]).
+    #[default]
+    RootMotion,
+    /// The root's velocity and yaw rate at lift-off ([`RootPrediction::Velocity`]).
+    Velocity,
+}
+
+/// Seconds either side of a take's frame over which its root's motion is averaged into the
+/// velocity a character controller would report: about a step.
+const CAPSULE_WINDOW: f32 = 0.25;
+
+/// Seconds of the path ahead a known schedule hands the solver, and the spacing of its points.
+const TRAJECTORY_AHEAD: f32 = 1.5;
+const TRAJECTORY_STEP: f32 = 0.05;
 
 impl Walker {
     /// A biped walker at the path's start (`z = 0`) whose root follows the ground under `x = 0`
@@ -813,7 +853,61 @@ impl Walker {
             progress: 0.0,
             travelled: Vec3::ZERO,
             predicted: [None; MAX_FEET],
+            take_origin: Vec3::ZERO,
+            take_prediction: TakePrediction::RootMotion,
         }
+    }
+
+    /// A walker for `take`, placed on the path so that its travel crosses the scene's first
+    /// obstacle a third of the way along (where the take is under way, however it starts and
+    /// stops); on a scene without one it starts at `z = 0`.
+    #[must_use]
+    pub fn for_take(terrain: &TriangleTerrain, mode: Mode, take: &Take) -> Self {
+        let travel = take.travel();
+        let start = first_obstacle(terrain).map_or(0.0, |z| z - travel / 3.0);
+        let mut w = Self::with_feet(
+            terrain,
+            mode,
+            start - 2.0,
+            start + travel + 2.0,
+            take.limbs.len(),
+        );
+        w.take_origin = Vec3::new(0.0, 0.0, start);
+        w
+    }
+
+    /// Predicts a take's root at each lift-off from `source` (its root motion by default).
+    #[must_use]
+    pub fn with_take_prediction(mut self, source: TakePrediction) -> Self {
+        self.take_prediction = source;
+        self
+    }
+
+    /// The path `schedule` gives the root over the next [`TRAJECTORY_AHEAD`] seconds from time
+    /// `t`, at `speed`: the body's yaw and the direction of travel it schedules, the clips'
+    /// `drift` off their heading as now, the root on the ground.
+    fn trajectory(
+        &self,
+        schedule: Schedule,
+        t: f32,
+        speed: f32,
+        drift: f32,
+    ) -> Vec<TrajectoryPoint> {
+        let steps = (TRAJECTORY_AHEAD / TRAJECTORY_STEP).round() as usize;
+        let mut at = self.travelled;
+        (1..=steps)
+            .map(|k| {
+                let ahead = k as f32 * TRAJECTORY_STEP;
+                let h = schedule.heading(t + ahead);
+                let path = Quat::from_rotation_y(h.yaw + h.angle) * Vec3::Z;
+                at += path * (speed * TRAJECTORY_STEP);
+                TrajectoryPoint {
+                    time: ahead,
+                    position: Vec3::new(at.x, self.profile.at(at.z).0, at.z),
+                    yaw: h.yaw - drift,
+                }
+            })
+            .collect()
     }
 
     /// Which foot IK drives the legs.
@@ -894,7 +988,9 @@ impl Walker {
         dt: f32,
     ) -> Result<Frame, SolveError> {
         let config = PredictConfig {
-            is_apply_predict_ik: self.mode == Mode::Predictive,
+            // The raw animation shows no IK; its solver runs as the predictive one does (for the
+            // swing states the metrics read) without reactive traces.
+            is_apply_predict_ik: self.mode != Mode::Reactive,
             ..*config
         };
         use core::f32::consts::{PI, TAU};
@@ -919,6 +1015,7 @@ impl Walker {
                 move_weight: m,
                 run_weight: w,
                 heading,
+                ahead,
             } => {
                 let directions = heading.weights();
                 let mut clips = vec![&character.idle, &character.walk, &character.run];
@@ -992,6 +1089,10 @@ impl Walker {
                     *leg = pose.foot();
                 }
                 let velocity = path * speed;
+                let trajectory = match ahead {
+                    Some(schedule) => self.trajectory(schedule, t, speed, drift),
+                    None => Vec::new(),
+                };
                 let input = FrameInput {
                     dt,
                     root_position: root,
@@ -1004,28 +1105,36 @@ impl Walker {
                     legs,
                     run_weight: w,
                     moving: m > 0.05,
+                    root_prediction: if trajectory.is_empty() {
+                        RootPrediction::Velocity
+                    } else {
+                        RootPrediction::Trajectory(&trajectory)
+                    },
                 };
                 self.solve(terrain, &input, poses, &config, t, &driver)?
             }
             Driver::Take(take) => {
                 let clip = &take.clip;
-                // The body turned so the take's own travel runs along +Z.
-                let velocity = clip.root_velocity;
-                let flat = Vec3::new(velocity.x, 0.0, velocity.z);
-                let speed = flat.length();
-                let angle = if speed > 0.0 {
-                    velocity.x.atan2(velocity.z)
-                } else {
-                    0.0
-                };
-                let heading = Heading {
-                    angle,
-                    yaw: 0.0 - angle,
-                    ..Heading::default()
-                };
-                self.travelled = Vec3::Z * (speed * t);
-                let (root_y, slope) = self.profile.at(self.travelled.z);
-                let root = Vec3::new(0.0, root_y, self.travelled.z);
+                // The take played by its own root motion from where it was placed, its body
+                // turned so that its travel runs along +Z; the root on the scene's ground.
+                let place = Quat::from_rotation_y(take.placement_yaw());
+                let moved = clip.root_motion(0.0, t);
+                let rotation = place * moved.rotation();
+                let at = self.take_origin + place * moved.translation;
+                self.travelled = Vec3::new(at.x, 0.0, at.z);
+                let (root_y, slope) = self.profile.at(at.z);
+                let root = Vec3::new(at.x, root_y, at.z);
+                // The root's velocity and rate of turn as a character controller's capsule has
+                // them: its motion over the stride about this time (the hips' sway within a step
+                // is not the character's velocity), within the take.
+                let (a, b) = (
+                    (t - CAPSULE_WINDOW).max(0.0),
+                    (t + CAPSULE_WINDOW).min(clip.length()),
+                );
+                let h = (b - a).max(1e-3);
+                let next = clip.root_motion(a, b);
+                let frame = place * clip.root_motion(0.0, a).rotation();
+                let velocity = frame * next.translation / h;
                 let times = [t];
                 for (side, (pose, leg)) in poses.iter_mut().zip(legs.iter_mut()).enumerate() {
                     *pose = gait::limb_pose(
@@ -1038,15 +1147,19 @@ impl Walker {
                 let input = FrameInput {
                     dt,
                     root_position: root,
-                    root_rotation: heading.rotation(),
-                    root_velocity: Vec3::new(0.0, slope * speed, speed),
-                    yaw_rate: 0.0,
+                    root_rotation: rotation,
+                    root_velocity: Vec3::new(velocity.x, slope * velocity.z, velocity.z),
+                    yaw_rate: next.turn / h,
                     clips: &[clip],
                     weights: &[1.0],
                     times: ClipTimes::PerClip(&times),
                     legs,
                     run_weight: if clip.gait == Gait::Walk { 0.0 } else { 1.0 },
                     moving: true,
+                    root_prediction: match self.take_prediction {
+                        TakePrediction::RootMotion => RootPrediction::RootMotion,
+                        TakePrediction::Velocity => RootPrediction::Velocity,
+                    },
                 };
                 self.solve(terrain, &input, poses, &config, t, &driver)?
             }
@@ -1093,6 +1206,7 @@ pub fn simulate(
             move_weight,
             run_weight,
             heading: schedule.heading(k as f32 * dt),
+            ahead: schedule.turns().then_some(schedule),
         };
         out.push(walker.step(terrain, driver, config, dt)?);
     }
@@ -1116,8 +1230,17 @@ fn record(
     predicted: &mut [Option<Vec3>; MAX_FEET],
 ) -> Frame {
     let output = ik.output();
-    let targets = output.targets;
     let (root, rotation) = (input.root_position, input.root_rotation);
+    let targets = if mode == Mode::Raw {
+        // The animated ankles where they are, untilted; the pelvis where the animation has it.
+        let mut raw = predict_core::targets::IkTargets::new(input.legs.len());
+        for (t, leg) in raw.feet_mut().iter_mut().zip(input.legs) {
+            t.ankle_world = root + rotation * leg.ankle;
+        }
+        raw
+    } else {
+        output.targets
+    };
     let mut frame = Frame {
         time,
         root,
@@ -1166,6 +1289,29 @@ fn record(
     frame
 }
 
+/// Where the ground along the path (`x = 0`) first leaves the height it starts at by more than
+/// a centimetre, from `z = −1` on: a scene's first step, slope, bump or box. `None` for level
+/// ground.
+#[must_use]
+pub fn first_obstacle(terrain: &TriangleTerrain) -> Option<f32> {
+    let ground = |z: f32| {
+        terrain
+            .cast_ray(&Ray::new(Vec3::new(0.0, 100.0, z), Vec3::NEG_Y, 200.0))
+            .ok()
+            .flatten()
+            .map(|h| h.point.y)
+    };
+    let (mut z, end) = (-1.0f32, 60.0f32);
+    let start = ground(z)?;
+    while z < end {
+        z += 0.02;
+        if ground(z).is_some_and(|h| (h - start).abs() > 0.01) {
+            return Some(z);
+        }
+    }
+    None
+}
+
 /// A baked take (motion capture) and the leg proportions measured from it.
 #[derive(Clone, Debug)]
 pub struct Take {
@@ -1180,6 +1326,37 @@ pub struct Take {
 }
 
 impl Take {
+    /// The yaw that turns the take's start onto the path: its mean travel along +Z.
+    #[must_use]
+    pub fn placement_yaw(&self) -> f32 {
+        let v = self.clip.root_velocity;
+        if v.x == 0.0 && v.z == 0.0 {
+            0.0
+        } else {
+            -v.x.atan2(v.z)
+        }
+    }
+
+    /// The predictor's configuration for this take: the defaults, with the ankle height above
+    /// the sole (`foot_height_modify`) and the foot box's height the take's own.
+    #[must_use]
+    pub fn config(&self) -> PredictConfig {
+        let mut c = PredictConfig::default();
+        let ankle = self.rig.ankle_height.clamp(0.02, 0.5);
+        c.foot_height_modify = ankle;
+        c.foot_box_trace_half_size.x = ankle * 0.5;
+        c
+    }
+
+    /// How far the take's root travels along the path, metres.
+    #[must_use]
+    pub fn travel(&self) -> f32 {
+        let whole = self.clip.root_motion(0.0, self.clip.length());
+        (Quat::from_rotation_y(self.placement_yaw()) * whole.translation)
+            .z
+            .max(0.0)
+    }
+
     /// Bakes a BVH take with `curve-bake` and measures its legs.
     ///
     /// # Errors
@@ -1187,11 +1364,14 @@ impl Take {
     pub fn from_bvh(path: &std::path::Path) -> Result<Self, curve_bake::BakeError> {
         let baked = curve_bake::bake_bvh(path, &curve_bake::BakeOptions::default())?;
         let l = baked.legs;
+        let lowest = |v: &[f32]| v.iter().copied().fold(f32::INFINITY, f32::min).max(0.0);
         let rig = Rig {
             hip_height: l.hip_height,
             hip_half_width: l.hip_half_width,
             thigh: l.thigh,
             shin: l.shin,
+            ankle_height: lowest(&baked.lowest_ankle),
+            toe_height: lowest(&baked.lowest_toe),
             ..Rig::default()
         };
         Ok(Self {
@@ -1203,8 +1383,9 @@ impl Take {
     }
 }
 
-/// Plays a take once from its start, its root travelling at the take's own root velocity from
-/// `z = 0`, over `terrain`.
+/// Plays a take once from its start by its own root motion, placed on the path as
+/// [`Walker::for_take`] places it, over `terrain`, its lift-offs predicting the root from
+/// `prediction`.
 ///
 /// # Errors
 /// [`SolveError`] if the solver refuses a frame.
@@ -1212,14 +1393,14 @@ pub fn simulate_take(
     terrain: &TriangleTerrain,
     take: &Take,
     mode: Mode,
+    prediction: TakePrediction,
     fps: u32,
     config: &PredictConfig,
 ) -> Result<Run, SolveError> {
     let clip = &take.clip;
     let dt = 1.0 / fps as f32;
     let frames = (clip.length() * fps as f32).floor() as usize;
-    let reach = clip.root_velocity.length() * clip.length() + 2.0;
-    let mut walker = Walker::with_feet(terrain, mode, -reach, reach, take.limbs.len());
+    let mut walker = Walker::for_take(terrain, mode, take).with_take_prediction(prediction);
     let mut out = Vec::with_capacity(frames);
     for _ in 0..frames {
         out.push(walker.step(terrain, Driver::Take(take), config, dt)?);

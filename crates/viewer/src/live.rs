@@ -268,17 +268,18 @@ impl Live {
     }
 
     fn walkers(scene: &LoadedScene, body: &Body) -> [Walker; 2] {
-        let (from, to) = match body {
-            Body::Biped(_) => (-1.0, PATH_END + 2.0),
-            Body::Take(t) => {
-                let reach = t.clip.root_velocity.length() * t.clip.length() + 2.0;
-                (-reach, reach)
-            }
-        };
         [Mode::Predictive, Mode::Reactive].map(|m| match body {
-            Body::Biped(c) => Walker::for_character(&scene.terrain, m, from, to, c),
-            Body::Take(t) => Walker::with_feet(&scene.terrain, m, from, to, t.limbs.len()),
+            Body::Biped(c) => Walker::for_character(&scene.terrain, m, -1.0, PATH_END + 2.0, c),
+            // A take plays by its own root motion, placed so that it crosses the obstacle.
+            Body::Take(t) => Walker::for_take(&scene.terrain, m, t),
         })
+    }
+
+    /// The scripted schedule when its path ahead is known (a turning one), for the solver's
+    /// trajectory; none under keyboard control.
+    fn ahead(&self) -> Option<Schedule> {
+        let schedule = self.scene.schedule;
+        (self.control == Control::Scripted && schedule.turns()).then_some(schedule)
     }
 
     /// Back to the first frame (keeps scene, character and configuration).
@@ -413,6 +414,7 @@ impl Live {
                 move_weight,
                 run_weight,
                 heading: self.heading_at(t),
+                ahead: self.ahead(),
             },
             Body::Take(take) => Driver::Take(take),
         }
@@ -455,6 +457,7 @@ impl Live {
         };
         self.weights = self.weights_at(time);
         let heading = self.heading_at(time);
+        let ahead = self.ahead();
         for side in [PREDICTIVE, REACTIVE] {
             let (move_weight, run_weight) = self.weights;
             let driver = match &self.body {
@@ -463,6 +466,7 @@ impl Live {
                     move_weight,
                     run_weight,
                     heading,
+                    ahead,
                 },
                 Body::Take(take) => Driver::Take(take),
             };

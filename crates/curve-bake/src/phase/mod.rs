@@ -175,9 +175,77 @@ pub fn swings(contact: &[bool], dt: f32, min_swing: f32) -> Vec<DetectedSwing> {
     out
 }
 
+/// A take's swings: [`swings`], and the swings the take's ends cut, where the foot moves at
+/// least `min_travel` metres along the ground in them (`ankle`: its world positions): a foot
+/// in the air at the first sample swings from the take's start to its first contact, and a
+/// foot that lifts and has not come down by the last sample swings to the take's end. A foot
+/// is then not taken for planted while the take steps with it; one that only stands a little
+/// higher than it ever does when walking is.
+#[must_use]
+pub fn take_swings(
+    contact: &[bool],
+    ankle: &[Vec3],
+    dt: f32,
+    min_swing: f32,
+    min_travel: f32,
+) -> Vec<DetectedSwing> {
+    let n = contact.len().min(ankle.len());
+    let contact = &contact[..n];
+    let mut out = swings(contact, dt, min_swing);
+    let moves = |a: usize, b: usize| {
+        let d = ankle[b] - ankle[a];
+        Vec3::new(d.x, 0.0, d.z).length() >= min_travel
+    };
+    let Some(first) = contact.iter().position(|&c| c) else {
+        // Never planted: one swing over the whole take.
+        if n > 1 && moves(0, n - 1) {
+            out.push(DetectedSwing {
+                lift_off: 0.0,
+                landing: (n - 1) as f32 * dt,
+            });
+        }
+        return out;
+    };
+    if first > 0 && moves(0, first) {
+        out.insert(
+            0,
+            DetectedSwing {
+                lift_off: 0.0,
+                landing: first as f32 * dt,
+            },
+        );
+    }
+    let last = contact.iter().rposition(|&c| c).unwrap_or(first);
+    if last + 1 < n && moves(last, n - 1) {
+        out.push(DetectedSwing {
+            lift_off: last as f32 * dt,
+            landing: (n - 1) as f32 * dt,
+        });
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_takes_ends_cut_swings_that_count() {
+        // In the air at the start, a whole swing, then lifted at the end.
+        let c = [
+            false, false, true, true, false, false, false, true, true, false, false,
+        ];
+        let ankle: Vec<Vec3> = (0..c.len()).map(|i| Vec3::Z * (0.1 * i as f32)).collect();
+        let s = take_swings(&c, &ankle, 0.1, 0.1, 0.05);
+        let spans: Vec<(f32, f32)> = s.iter().map(|s| (s.lift_off, s.landing)).collect();
+        assert_eq!(spans.len(), 3, "{spans:?}");
+        assert!((spans[0].0 - 0.0).abs() < 1e-6 && (spans[0].1 - 0.2).abs() < 1e-6);
+        assert!((spans[1].0 - 0.3).abs() < 1e-6 && (spans[1].1 - 0.7).abs() < 1e-6);
+        assert!((spans[2].0 - 0.8).abs() < 1e-6 && (spans[2].1 - 1.0).abs() < 1e-6);
+        // A foot that stands still through the cut ends is planted there.
+        let still = vec![Vec3::ZERO; c.len()];
+        assert_eq!(take_swings(&c, &still, 0.1, 0.1, 0.05).len(), 1);
+    }
 
     #[test]
     fn swings_between_contacts_only() {

@@ -54,6 +54,7 @@ pub(crate) fn walk() -> Clip {
         feet,
         sync_markers: vec![],
         root_velocity: Vec3::Z * SPEED,
+        root_motion: pc::clip::RootMotion::constant(Vec3::Z * SPEED, CYCLE, 0.9),
     }
 }
 
@@ -122,6 +123,7 @@ pub(crate) fn frame_input<'a>(
         legs,
         run_weight: 0.0,
         moving: true,
+        root_prediction: Default::default(),
     }
 }
 

@@ -7,7 +7,9 @@
 //! (`f32` length, `u8` looping, `u8` feet, per foot `u32` swings of `f32` lift-off and `f32`
 //! duration), per foot the ankle then the toe curve (`u32` keys, each `f32` time, `3×f32` value,
 //! `u8` interpolation 0 constant / 1 linear / 2 cubic Hermite, and for cubic keys `3×f32` in- and
-//! out-tangents), `u32` sync markers of `u8` foot and `f32` time, and `3×f32` root velocity.
+//! out-tangents), `u32` sync markers of `u8` foot and `f32` time, `3×f32` root velocity, then the
+//! root motion: its translation curve as the foot curves, its yaw and height curves the same
+//! with `f32` values and tangents.
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -15,12 +17,13 @@ use core::fmt;
 
 use glam::Vec3;
 
-use super::{Clip, ClipError, Direction, FootCurves, Gait};
-use crate::curve::{CurveError, Interpolation, Key, Vec3Curve};
+use super::{Clip, ClipError, Direction, FootCurves, Gait, RootMotion};
+use crate::curve::{CurveError, CurveValue, FloatCurve, Interpolation, Key, Vec3Curve};
 use crate::phase::{FootSwing, PhaseCurves, PhaseError, SyncMarker};
 
 const MAGIC: &[u8; 8] = b"PFIKCLIP";
-const FORMAT: u32 = 1;
+/// Format 2 added the root motion (clip schema 2).
+const FORMAT: u32 = 2;
 
 /// Why bytes are not a binary clip. Each error but the last names the byte offset where
 /// reading stopped.
@@ -87,9 +90,11 @@ impl fmt::Display for BinaryClipError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NotBinary => f.write_str("not a binary clip (no PFIKCLIP magic)"),
-            Self::Format { found } => {
-                write!(f, "binary clip format {found}; this build reads {FORMAT}")
-            }
+            Self::Format { found } => write!(
+                f,
+                "binary clip format {found}; this build reads {FORMAT}: bake the clip again \
+                 with this version of curve-bake"
+            ),
             Self::Truncated { at, wanted } => {
                 write!(f, "truncated at byte {at} (wanted {wanted} more)")
             }
@@ -136,21 +141,49 @@ impl Writer {
         self.u8(s.len() as u8);
         self.0.extend_from_slice(s.as_bytes());
     }
-    fn curve(&mut self, c: &Vec3Curve) {
+    fn curve<T: Value>(&mut self, c: &crate::curve::Curve<T>) {
         self.u32(c.keys().len() as u32);
         for k in c.keys() {
             self.f32(k.time);
-            self.vec3(k.value);
+            k.value.write(self);
             match k.interpolation {
                 Interpolation::Constant => self.u8(0),
                 Interpolation::Linear => self.u8(1),
                 Interpolation::CubicHermite => {
                     self.u8(2);
-                    self.vec3(k.in_tangent);
-                    self.vec3(k.out_tangent);
+                    k.in_tangent.write(self);
+                    k.out_tangent.write(self);
                 }
             }
         }
+    }
+}
+
+/// A curve value as the format stores it: its floats in order.
+trait Value: CurveValue {
+    /// Bytes of one value.
+    const SIZE: usize;
+    fn write(self, w: &mut Writer);
+    fn read(r: &mut Reader<'_>) -> Result<Self, BinaryClipError>;
+}
+
+impl Value for f32 {
+    const SIZE: usize = 4;
+    fn write(self, w: &mut Writer) {
+        w.f32(self);
+    }
+    fn read(r: &mut Reader<'_>) -> Result<Self, BinaryClipError> {
+        r.f32()
+    }
+}
+
+impl Value for Vec3 {
+    const SIZE: usize = 12;
+    fn write(self, w: &mut Writer) {
+        w.vec3(self);
+    }
+    fn read(r: &mut Reader<'_>) -> Result<Self, BinaryClipError> {
+        r.vec3()
     }
 }
 
@@ -196,6 +229,10 @@ pub fn encode(clip: &Clip) -> Vec<u8> {
         w.f32(m.time);
     }
     w.vec3(clip.root_velocity);
+    let m = &clip.root_motion;
+    w.curve(&m.translation);
+    w.curve(&m.yaw);
+    w.curve(&m.height);
     w.0
 }
 
@@ -256,18 +293,19 @@ impl Reader<'_> {
         let at = self.at;
         Ok((at, self.text(n)?))
     }
-    fn curve(&mut self) -> Result<Vec3Curve, BinaryClipError> {
+    fn curve<T: Value>(&mut self) -> Result<crate::curve::Curve<T>, BinaryClipError> {
         let start = self.at;
-        let n = self.count(17)?;
+        // A key is at least its time, value and interpolation byte.
+        let n = self.count(4 + T::SIZE + 1)?;
         let mut keys = Vec::with_capacity(n);
         for _ in 0..n {
-            let (time, value) = (self.f32()?, self.vec3()?);
+            let (time, value) = (self.f32()?, T::read(self)?);
             let at = self.at;
             let key = match self.u8()? {
                 0 => Key::constant(time, value),
                 1 => Key::linear(time, value),
                 2 => {
-                    let (i, o) = (self.vec3()?, self.vec3()?);
+                    let (i, o) = (T::read(self)?, T::read(self)?);
                     Key {
                         time,
                         value,
@@ -285,7 +323,7 @@ impl Reader<'_> {
             };
             keys.push(key);
         }
-        Vec3Curve::new(keys).map_err(|error| BinaryClipError::Curve { at: start, error })
+        crate::curve::Curve::new(keys).map_err(|error| BinaryClipError::Curve { at: start, error })
     }
 }
 
@@ -353,6 +391,9 @@ pub fn decode(bytes: &[u8]) -> Result<Clip, BinaryClipError> {
         });
     }
     let root_velocity = r.vec3()?;
+    let translation: Vec3Curve = r.curve()?;
+    let yaw: FloatCurve = r.curve()?;
+    let height: FloatCurve = r.curve()?;
     if r.at != bytes.len() {
         return Err(BinaryClipError::Trailing {
             count: bytes.len() - r.at,
@@ -367,6 +408,11 @@ pub fn decode(bytes: &[u8]) -> Result<Clip, BinaryClipError> {
         feet,
         sync_markers,
         root_velocity,
+        root_motion: RootMotion {
+            translation,
+            yaw,
+            height,
+        },
     };
     clip.validate().map_err(BinaryClipError::Clip)?;
     Ok(clip)

@@ -1,9 +1,13 @@
 //! A baked locomotion clip: what prediction needs from one animation (SPEC §2).
 //!
 //! The bone curves are positions *relative to the root bone*, in root space (+Z forward, +X
-//! left, +Y up), sampled from the raw, un-IK'd animation.
+//! left, +Y up), sampled from the raw, un-IK'd animation; the root's own motion over the clip is
+//! [`RootMotion`].
 
 pub mod binary;
+mod root_motion;
+
+pub use root_motion::{MAX_ROOT_MOTION_CYCLES, RootDelta, RootMotion};
 
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -14,8 +18,9 @@ use glam::Vec3;
 use crate::curve::Vec3Curve;
 use crate::phase::{PhaseCurves, SyncMarker};
 
-/// The clip schema this build reads and writes. Bumped when the layout changes.
-pub const CLIP_SCHEMA_VERSION: u32 = 1;
+/// The clip schema this build reads and writes. Bumped when the layout changes; version 2 added
+/// the root motion.
+pub const CLIP_SCHEMA_VERSION: u32 = 2;
 
 /// A locomotion gait.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -150,9 +155,11 @@ pub struct Clip {
     /// Sync markers, if the source has them.
     #[cfg_attr(feature = "serde", serde(default))]
     pub sync_markers: Vec<SyncMarker>,
-    /// The clip's mean root velocity in root space, metres per second (root motion).
+    /// The clip's mean root velocity in the root space of its start, metres per second.
     #[cfg_attr(feature = "serde", serde(default))]
     pub root_velocity: Vec3,
+    /// The root's motion over the clip ([`root_motion`](Self::root_motion) reads it).
+    pub root_motion: RootMotion,
 }
 
 /// [`Clip`]'s fields as read, before [`Clip::validate`]: what serde deserialises a clip through.
@@ -169,6 +176,10 @@ struct ClipFields {
     sync_markers: Vec<SyncMarker>,
     #[serde(default)]
     root_velocity: Vec3,
+    /// Optional here so that a clip of an older schema, which has none, is refused for its
+    /// version rather than for a missing field.
+    #[serde(default)]
+    root_motion: Option<RootMotion>,
 }
 
 #[cfg(feature = "serde")]
@@ -176,6 +187,12 @@ impl TryFrom<ClipFields> for Clip {
     type Error = ClipError;
 
     fn try_from(f: ClipFields) -> Result<Self, ClipError> {
+        if f.schema_version != CLIP_SCHEMA_VERSION {
+            return Err(ClipError::SchemaVersion {
+                found: f.schema_version,
+            });
+        }
+        let root_motion = f.root_motion.ok_or(ClipError::MissingRootMotion)?;
         let clip = Self {
             schema_version: f.schema_version,
             name: f.name,
@@ -185,6 +202,7 @@ impl TryFrom<ClipFields> for Clip {
             feet: f.feet,
             sync_markers: f.sync_markers,
             root_velocity: f.root_velocity,
+            root_motion,
         };
         clip.validate()?;
         Ok(clip)
@@ -214,6 +232,10 @@ pub enum ClipError {
     },
     /// The root velocity is not finite.
     NonFiniteRootVelocity,
+    /// The clip has no root motion (a file of this schema must).
+    MissingRootMotion,
+    /// The root motion's translation leaves the ground plane (its `y` is not 0).
+    RootMotionOffGround,
 }
 
 impl fmt::Display for ClipError {
@@ -222,7 +244,8 @@ impl fmt::Display for ClipError {
             Self::SchemaVersion { found } => {
                 write!(
                     f,
-                    "clip schema version {found} is not supported (this build reads {CLIP_SCHEMA_VERSION})"
+                    "clip schema version {found} is not supported (this build reads \
+                     {CLIP_SCHEMA_VERSION}): bake the clip again with this version of curve-bake"
                 )
             }
             Self::FootCount { phases, curves } => {
@@ -236,6 +259,10 @@ impl fmt::Display for ClipError {
                 "sync marker {marker} names no foot or lies outside the clip"
             ),
             Self::NonFiniteRootVelocity => f.write_str("root velocity is not finite"),
+            Self::MissingRootMotion => f.write_str("clip has no `root_motion`"),
+            Self::RootMotionOffGround => {
+                f.write_str("root motion translation has a non-zero `y` (it runs along the ground)")
+            }
         }
     }
 }
@@ -243,7 +270,8 @@ impl fmt::Display for ClipError {
 impl core::error::Error for ClipError {}
 
 impl Clip {
-    /// Checks what the field types cannot: schema version, foot counts, markers, root velocity.
+    /// Checks what the field types cannot: schema version, foot counts, markers, root velocity
+    /// and motion.
     ///
     /// # Errors
     /// The first [`ClipError`] found.
@@ -270,7 +298,34 @@ impl Clip {
         if !self.root_velocity.is_finite() {
             return Err(ClipError::NonFiniteRootVelocity);
         }
+        if self
+            .root_motion
+            .translation
+            .keys()
+            .iter()
+            .any(|k| k.value.y != 0.0 || k.in_tangent.y != 0.0 || k.out_tangent.y != 0.0)
+        {
+            return Err(ClipError::RootMotionOffGround);
+        }
         Ok(())
+    }
+
+    /// The root's motion from clip time `t0` to `t1`: its ground-plane translation and turn, in
+    /// the root space it had at `t0` ([`RootMotion::between`]: a looping clip wraps, forward
+    /// through its seam; any other clamps to its length).
+    ///
+    /// ```
+    /// # use predict_core::clip::RootMotion;
+    /// # use predict_core::glam::Vec3;
+    /// // An in-place loop of 1.1 s at 1.4 m/s.
+    /// let motion = RootMotion::constant(Vec3::new(0.0, 0.0, 1.4), 1.1, 0.9);
+    /// let d = motion.between(0.9, 0.2, 1.1, true); // 0.4 s on, through the seam
+    /// assert!((d.translation.z - 0.56).abs() < 1e-5 && d.turn == 0.0);
+    /// ```
+    #[must_use]
+    pub fn root_motion(&self, t0: f32, t1: f32) -> RootDelta {
+        self.root_motion
+            .between(t0, t1, self.length(), self.phases.is_looping())
     }
 
     /// Reads a clip in the binary format ([`binary`]), validated.

@@ -27,7 +27,10 @@ pub mod transitions;
 use core::fmt;
 
 pub use crowd::{CrowdError, CrowdUpdate};
-pub use solver::{ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, SolveError};
+pub use solver::{
+    ClipTimes, FootDebug, FootIk, FrameInput, FrameOutput, LegPose, RootPrediction, SolveError,
+    TrajectoryPoint,
+};
 
 /// Why a prediction was not applied; the foot falls back to reactive IK smoothly.
 #[derive(Clone, Copy, Debug, PartialEq)]

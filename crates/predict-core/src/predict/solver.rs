@@ -45,6 +45,37 @@ pub enum ClipTimes<'a> {
     },
 }
 
+/// A point of a future root trajectory ([`RootPrediction::Trajectory`]): where the root will be
+/// and which way it will face, some seconds from this frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrajectoryPoint {
+    /// Seconds from this frame; positive, and increasing along a trajectory.
+    pub time: f32,
+    /// The root's position then, world space.
+    pub position: Vec3,
+    /// The root's yaw then, world space: radians about +Y, 0 facing +Z.
+    pub yaw: f32,
+}
+
+/// Where the solver takes the root to be when a swinging foot lands (SPEC §4's raw landing is
+/// the clips' foot at landing, placed by the root then).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[non_exhaustive]
+pub enum RootPrediction<'a> {
+    /// The root moves on at this frame's `root_velocity`, turning at `yaw_rate` with its
+    /// velocity (the seed's rule): for characters moved by a capsule and no more known.
+    #[default]
+    Velocity,
+    /// The clips' own root motion over each clip's remaining swing, re-blended with the
+    /// weights ([`Clip::root_motion`]): for engines that move characters by root motion. The
+    /// vertical still follows `root_velocity`.
+    RootMotion,
+    /// The caller's future trajectory (a gameplay or motion-matching trajectory), at least one
+    /// point: interpolated between its points (from this frame's root before the first), and on
+    /// past the last at the last stretch's velocity and rate of turn.
+    Trajectory(&'a [TrajectoryPoint]),
+}
+
 /// A box of world space, its lower and upper corners: where a lift-off will read the terrain
 /// (`FootIk::update_hinted`, with the `internals` feature).
 pub(crate) type TerrainBox = (Vec3, Vec3);
@@ -83,6 +114,8 @@ pub struct FrameInput<'a> {
     pub run_weight: f32,
     /// Whether the character is moving (false: idle).
     pub moving: bool,
+    /// Where the root is taken to be when a foot lands.
+    pub root_prediction: RootPrediction<'a>,
 }
 
 /// Why a frame could not be solved (or a solver made).
@@ -1100,7 +1133,29 @@ impl FootIk {
         }
         let ankle_rs = group.reblend(&ankles[..group.len()]);
         let toe_rs = group.reblend(&toes[..group.len()]);
-        let (root_at, rot_at) = predict_root(input, r);
+        let (root_at, rot_at) = match input.root_prediction {
+            RootPrediction::Velocity => predict_root(input, r),
+            RootPrediction::RootMotion => {
+                let mut translation = [Vec3::ZERO; MAX_BLEND_CLIPS];
+                let mut turn = 0.0;
+                for (i, c) in input.clips.iter().enumerate() {
+                    let w = group.weights()[i];
+                    if w > 0.0 {
+                        let d = c.root_motion(times[i], times[i] + remaining[i]);
+                        translation[i] = d.translation;
+                        turn += w * d.turn;
+                    }
+                }
+                let rot = input.root_rotation.normalize();
+                (
+                    input.root_position
+                        + rot * group.reblend(&translation[..group.len()])
+                        + Vec3::Y * (input.root_velocity.y * r),
+                    (Quat::from_rotation_y(turn) * rot).normalize(),
+                )
+            }
+            RootPrediction::Trajectory(points) => follow_trajectory(input, points, r),
+        };
         let ankle_w = root_at + rot_at * ankle_rs;
         let toe_w = root_at + rot_at * toe_rs;
         let yaw = foot_yaw(ankle_w, toe_w, 0.0);
@@ -1139,6 +1194,7 @@ impl FootIk {
                 yaw,
             };
             profile_swing(terrain, &ends, config, &mut debug.profile)?;
+            let end_tilt = ground_tilt(landing.normal, MAX_TILT);
             let d = end - start;
             let flat = glam::Vec2::new(d.x, d.z);
             Ok(SwingPlan {
@@ -1147,11 +1203,16 @@ impl FootIk {
                 distance: flat.length(),
                 start_sole: foot_ground,
                 end_sole: landing.sole_height,
-                landing: landing.ankle_target,
+                // Where the plan puts the ankle at touchdown: the raw landing ankle on the
+                // landing's ground (as the stance holds it), which keeps the animation's own
+                // height of the ankle above its floor then (a heel still coming down).
+                landing: ankle_w
+                    + Vec3::Y * (landing.sole_height - root_at.y)
+                    + (end_tilt * Vec3::Y - Vec3::Y) * config.foot_height_modify,
                 duration: r,
                 hull: debug.profile.hull,
                 start_tilt: ground_tilt(start_normal, MAX_TILT),
-                end_tilt: ground_tilt(landing.normal, MAX_TILT),
+                end_tilt,
                 clearance: SWING_CLEARANCE,
                 spacing: debug.profile.spacing,
                 foot_half: super::landing::foot_box_half_extents(config),
@@ -1287,7 +1348,62 @@ fn predict_root(input: &FrameInput<'_>, r: f32) -> (Vec3, Quat) {
     )
 }
 
+/// The root `r` seconds ahead on `points` (see [`RootPrediction::Trajectory`]); its yaw is
+/// turned onto this frame's rotation, so a root that leans keeps leaning.
+fn follow_trajectory(input: &FrameInput<'_>, points: &[TrajectoryPoint], r: f32) -> (Vec3, Quat) {
+    let rot = input.root_rotation.normalize();
+    let forward = rot * Vec3::Z;
+    let yaw_now = crate::math::atan2(forward.x, forward.z);
+    // The shortest turn from `a` to `b`.
+    let turn = |a: f32, b: f32| {
+        crate::math::wrap(b - a + core::f32::consts::PI, core::f32::consts::TAU)
+            - core::f32::consts::PI
+    };
+    // (time, position, yaw unwrapped from this frame's) of the last point passed and the one
+    // before it; this frame's root first.
+    let mut last = (0.0, input.root_position, yaw_now);
+    let mut before = last;
+    for p in points {
+        let next = (p.time, p.position, last.2 + turn(last.2, p.yaw));
+        if r <= p.time {
+            let u = ((r - last.0) / (next.0 - last.0)).clamp(0.0, 1.0);
+            let yaw = last.2 + (next.2 - last.2) * u;
+            return (
+                last.1.lerp(next.1, u),
+                (Quat::from_rotation_y(yaw - yaw_now) * rot).normalize(),
+            );
+        }
+        before = last;
+        last = next;
+    }
+    // Past the last point: on at the last stretch's velocity and rate of turn.
+    let span = last.0 - before.0;
+    let (v, w) = if span > 0.0 {
+        ((last.1 - before.1) / span, (last.2 - before.2) / span)
+    } else {
+        (Vec3::ZERO, 0.0)
+    };
+    let extra = r - last.0;
+    (
+        last.1 + v * extra,
+        (Quat::from_rotation_y(last.2 + w * extra - yaw_now) * rot).normalize(),
+    )
+}
+
 fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
+    if let RootPrediction::Trajectory(points) = input.root_prediction {
+        let mut last = 0.0;
+        for p in points {
+            if !(p.time > last && p.time.is_finite() && p.position.is_finite() && p.yaw.is_finite())
+            {
+                return Err(SolveError::BadInput("root_prediction"));
+            }
+            last = p.time;
+        }
+        if points.is_empty() {
+            return Err(SolveError::BadInput("root_prediction"));
+        }
+    }
     if input_is_sound(input) {
         return Ok(());
     }
@@ -1377,6 +1493,7 @@ mod tests {
             legs,
             run_weight: 0.0,
             moving: true,
+            root_prediction: Default::default(),
         }
     }
 

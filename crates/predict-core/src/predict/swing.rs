@@ -32,7 +32,8 @@ pub struct SwingPlan {
     /// Distance between transition samples, metres: between two samples the foot box can cover
     /// ground either saw, so the hull is read as its highest over this distance either side.
     pub spacing: f32,
-    /// The predicted ankle target at landing, world space.
+    /// Where the plan puts the ankle at touchdown, world space: the raw landing ankle on the
+    /// landing's ground (as the stance will hold it).
     pub landing: Vec3,
     /// Swing duration, seconds of real time.
     pub duration: f32,
