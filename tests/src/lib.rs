@@ -2,4 +2,5 @@
 //!
 //! The tests themselves live in `tests/tests/`.
 
+pub mod fuzzing;
 pub mod strategies;

@@ -631,6 +631,26 @@ fn degenerate_triangles_are_skipped_and_counted() {
 }
 
 #[test]
+fn triangles_past_max_coordinate_are_skipped_and_counted() {
+    use predict_core::MAX_COORDINATE;
+    let (mut v, mut t) = flat(0.0, 1.0, Vec3::ZERO);
+    // A flat triangle high above (its area finite, one corner out of range) and one that
+    // reaches exactly to the limit.
+    let base = v.len() as u32;
+    v.extend([
+        Vec3::new(0.0, 2.0 * MAX_COORDINATE, 0.0),
+        Vec3::new(1.0, 2.0 * MAX_COORDINATE, 0.0),
+        Vec3::new(0.0, 2.0 * MAX_COORDINATE, 1.0),
+        Vec3::new(MAX_COORDINATE, 0.0, 0.0),
+    ]);
+    t.push([base, base + 2, base + 1]);
+    t.push([0, base + 3, 1]);
+    let terrain = TriangleTerrain::new(v, t).unwrap();
+    assert_eq!(terrain.skipped_degenerate(), 1);
+    assert_eq!(terrain.triangles().len(), 3);
+}
+
+#[test]
 fn bad_input_and_queries_are_refused() {
     let (mut v, t) = flat(0.0, 1.0, Vec3::ZERO);
     assert_eq!(

@@ -94,6 +94,29 @@ pub struct Limb {
     pub bends_forward: bool,
 }
 
+/// The longest glTF animation baked, seconds: an hour of locomotion (a key time past it is
+/// sooner a broken file than a clip).
+pub const MAX_ANIMATION_SECONDS: f32 = 3600.0;
+
+/// Reads a `--phases` file (JSON): explicit foot phases per clip name (`"*"` for every clip),
+/// each a [`PhasePlacement`].
+///
+/// # Errors
+/// [`BakeError::Io`] or [`BakeError::Parse`] naming the file and line.
+pub fn read_phases(
+    path: &Path,
+) -> Result<std::collections::BTreeMap<String, PhasePlacement>, BakeError> {
+    let text = std::fs::read_to_string(path).map_err(|source| BakeError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| BakeError::Parse {
+        path: path.to_path_buf(),
+        line: e.line(),
+        message: e.to_string(),
+    })
+}
+
 /// Gait and direction from a file or clip name: `walk`, `run`, `dash`/`sprint`; `back`,
 /// `left`, `right` (`walk-left_normal_001` is a walk to the left).
 #[must_use]
@@ -134,6 +157,27 @@ pub fn classify(name: &str) -> (Gait, Direction) {
 /// before the take or ends after it).
 pub fn bake_bvh(path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> {
     let bvh = Bvh::load(path, options.unit.unwrap_or(CENTIMETRES))?;
+    bake_bvh_take(&bvh, path, options)
+}
+
+/// [`bake_bvh`] of BVH text already in memory; `path` names it in errors and gives the clip its
+/// name.
+///
+/// # Errors
+/// As [`bake_bvh`].
+pub fn bake_bvh_text(text: &str, path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> {
+    let bvh =
+        Bvh::parse(text, options.unit.unwrap_or(CENTIMETRES)).map_err(|(line, message)| {
+            BakeError::Parse {
+                path: path.to_path_buf(),
+                line,
+                message,
+            }
+        })?;
+    bake_bvh_take(&bvh, path, options)
+}
+
+fn bake_bvh_take(bvh: &Bvh, path: &Path, options: &BakeOptions) -> Result<Baked, BakeError> {
     let names: Vec<String> = bvh.joints.iter().map(|j| j.name.clone()).collect();
     let parents: Vec<Option<usize>> = bvh.joints.iter().map(|j| j.parent).collect();
     let poses: Vec<Vec<(Vec3, Quat)>> = (0..bvh.frames.len()).map(|f| bvh.pose(f)).collect();
@@ -171,7 +215,31 @@ pub type AnimationBake = (String, Result<Baked, BakeError>);
 /// The outer error for an unreadable or malformed file or one without animations; inner errors
 /// name the animation (missing joints, no complete swing).
 pub fn bake_gltf(path: &Path, options: &BakeOptions) -> Result<Vec<AnimationBake>, BakeError> {
-    let file = crate::import::gltf::GltfClips::load(path)?;
+    bake_gltf_clips(&crate::import::gltf::GltfClips::load(path)?, path, options)
+}
+
+/// [`bake_gltf`] of a `.glb` (or a `.gltf` with embedded buffers) already in memory; `path`
+/// names it in errors.
+///
+/// # Errors
+/// As [`bake_gltf`]; a buffer in a separate file is refused.
+pub fn bake_gltf_slice(
+    bytes: &[u8],
+    path: &Path,
+    options: &BakeOptions,
+) -> Result<Vec<AnimationBake>, BakeError> {
+    bake_gltf_clips(
+        &crate::import::gltf::GltfClips::from_slice(bytes, path)?,
+        path,
+        options,
+    )
+}
+
+fn bake_gltf_clips(
+    file: &crate::import::gltf::GltfClips,
+    path: &Path,
+    options: &BakeOptions,
+) -> Result<Vec<AnimationBake>, BakeError> {
     let names: Vec<String> = file
         .joint_names()
         .iter()
@@ -184,6 +252,15 @@ pub fn bake_gltf(path: &Path, options: &BakeOptions) -> Result<Vec<AnimationBake
                 return Err(BakeError::Phases {
                     path: path.to_path_buf(),
                     message: format!("animation {}: zero length", anim.name),
+                });
+            }
+            if anim.length > MAX_ANIMATION_SECONDS {
+                return Err(BakeError::Phases {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "animation {}: {} s long; at most {MAX_ANIMATION_SECONDS} s are baked",
+                        anim.name, anim.length
+                    ),
                 });
             }
             let rate = options.sample_rate.max(1.0);

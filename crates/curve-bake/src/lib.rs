@@ -27,11 +27,20 @@ pub mod phase;
 use std::path::PathBuf;
 
 pub use bake::{
-    BakeOptions, Baked, FileBake, LegMeasures, Limb, bake_bvh, bake_file, bake_gltf, classify,
-    read_clip, write_clip,
+    BakeOptions, Baked, FileBake, LegMeasures, Limb, bake_bvh, bake_bvh_text, bake_file, bake_gltf,
+    bake_gltf_slice, classify, read_clip, read_phases, write_clip,
 };
 pub use bones::{BoneMap, FootBones, MappingFile};
 pub use phase::{ContactThresholds, PhaseReport};
+
+/// `path:line`, or the path alone for line 0.
+fn at(path: &std::path::Path, line: usize) -> String {
+    if line == 0 {
+        path.display().to_string()
+    } else {
+        format!("{}:{line}", path.display())
+    }
+}
 
 /// Everything that can go wrong baking a clip; every variant names the file.
 #[derive(Debug, thiserror::Error)]
@@ -44,12 +53,12 @@ pub enum BakeError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The file is not valid BVH.
-    #[error("{path}:{line}: {message}")]
+    /// The file is not valid BVH, glTF or JSON.
+    #[error("{}: {message}", at(path, *line))]
     Parse {
         /// The file.
         path: PathBuf,
-        /// Line of the problem (0 when it is the end of the file).
+        /// Line of the problem (0 where the format has no lines, as a GLB).
         line: usize,
         /// What is wrong.
         message: String,

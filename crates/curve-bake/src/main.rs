@@ -90,10 +90,7 @@ fn run(args: &[String]) -> Result<(), String> {
             }
             "--phases" => {
                 let f = PathBuf::from(it.next().ok_or("--phases needs a file")?);
-                let text =
-                    std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
-                options.phases =
-                    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", f.display()))?;
+                options.phases = curve_bake::read_phases(&f).map_err(|e| e.to_string())?;
             }
             "--rate" => {
                 let v = it.next().ok_or("--rate needs a number")?;

@@ -87,6 +87,8 @@ pub enum ConfigProblem {
     NotPositive,
     /// `min_pelvis_scale` is above `max_pelvis_scale`.
     MinAboveMax,
+    /// A length longer than [`MAX_COORDINATE`](crate::MAX_COORDINATE).
+    TooLarge,
 }
 
 /// A refused configuration: the field's name, as in [`PredictConfig`], and the problem.
@@ -105,6 +107,7 @@ impl fmt::Display for ConfigError {
             ConfigProblem::Negative => "is negative",
             ConfigProblem::NotPositive => "must be positive",
             ConfigProblem::MinAboveMax => "is above max_pelvis_scale",
+            ConfigProblem::TooLarge => "is longer than MAX_COORDINATE (1,000 km)",
         };
         write!(f, "predict config field `{}` {what}", self.field)
     }
@@ -123,6 +126,18 @@ fn check(field: &'static str, v: f32, positive: bool) -> Result<(), ConfigError>
         return Ok(());
     };
     Err(ConfigError { field, problem })
+}
+
+/// As [`check`], for a length, which may be no longer than [`MAX_COORDINATE`](crate::MAX_COORDINATE).
+fn length(field: &'static str, v: f32, positive: bool) -> Result<(), ConfigError> {
+    check(field, v, positive)?;
+    if v > crate::MAX_COORDINATE {
+        return Err(ConfigError {
+            field,
+            problem: ConfigProblem::TooLarge,
+        });
+    }
+    Ok(())
 }
 
 macro_rules! with {
@@ -170,32 +185,40 @@ with! {
 }
 
 impl PredictConfig {
-    /// Checks every field: no NaN or infinity, no negative size or speed, a positive foot box
-    /// and section length, and `min_pelvis_scale ≤ max_pelvis_scale`.
+    /// Checks every field: no NaN or infinity, no negative size or speed, no length past
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE), a positive foot box and section length, and
+    /// `min_pelvis_scale ≤ max_pelvis_scale`.
     ///
     /// # Errors
     /// [`ConfigError`] naming the first bad field.
     pub fn validate(&self) -> Result<(), ConfigError> {
         let b = self.foot_box_trace_half_size;
         for v in [b.x, b.y, b.z] {
-            check("foot_box_trace_half_size", v, true)?;
+            length("foot_box_trace_half_size", v, true)?;
         }
-        check("vertical_trace_height", self.vertical_trace_height, true)?;
-        check(
+        length("vertical_trace_height", self.vertical_trace_height, true)?;
+        length(
             "transition_height_threshold",
             self.transition_height_threshold,
             false,
         )?;
-        check(
+        length(
             "transition_sub_section_length",
             self.transition_sub_section_length,
             true,
         )?;
-        check("foot_height_modify", self.foot_height_modify, false)?;
-        if !self.enable_trace_height.is_finite() {
+        length("foot_height_modify", self.foot_height_modify, false)?;
+        let e = self.enable_trace_height;
+        if !e.is_finite() {
             return Err(ConfigError {
                 field: "enable_trace_height",
                 problem: ConfigProblem::NotFinite,
+            });
+        }
+        if e.abs().max_element() > crate::MAX_COORDINATE {
+            return Err(ConfigError {
+                field: "enable_trace_height",
+                problem: ConfigProblem::TooLarge,
             });
         }
         check("max_trans_time", self.max_trans_time, false)?;
@@ -230,7 +253,17 @@ mod tests {
     #[test]
     fn config_names_every_bad_field() {
         let c = PredictConfig::default;
-        let cases: [(PredictConfig, &str, ConfigProblem); 8] = [
+        let cases: [(PredictConfig, &str, ConfigProblem); 10] = [
+            (
+                c().with_vertical_trace_height(1.0e30),
+                "vertical_trace_height",
+                ConfigProblem::TooLarge,
+            ),
+            (
+                c().with_enable_trace_height(Vec3::new(0.0, -2.0e6, 0.0)),
+                "enable_trace_height",
+                ConfigProblem::TooLarge,
+            ),
             (
                 c().with_foot_box_trace_half_size(Vec3::new(0.1, -0.1, 0.1)),
                 "foot_box_trace_half_size",

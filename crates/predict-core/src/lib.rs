@@ -14,7 +14,8 @@
 //! - [`config`]: the predictor's configuration, validated.
 //!
 //! Conventions: metres, seconds, radians; +Y up, right-handed; a character's root space has +Z
-//! forward and +X to the character's left (the glTF convention for a model facing +Z).
+//! forward and +X to the character's left (the glTF convention for a model facing +Z). No
+//! coordinate may be farther than [`MAX_COORDINATE`] from the origin.
 //!
 //! # Example
 //!
@@ -59,3 +60,13 @@ pub mod targets;
 pub mod terrain;
 
 pub use glam;
+
+/// The largest magnitude of any coordinate the crate takes, world or root space: 1,000 km.
+///
+/// Past it `f32` steps by more than 6 cm, and the squares and products the queries are made of
+/// come within reach of overflow for the next few orders of magnitude; a world that large
+/// rebases its origin near the player. The solver refuses a frame with a root, leg, velocity or
+/// trajectory position past it ([`predict::SolveError::BadInput`] naming the field), a
+/// configuration refuses a length past it ([`config::ConfigProblem::TooLarge`]), and a terrain
+/// skips each triangle with a corner past it (counted with the degenerate ones).
+pub const MAX_COORDINATE: f32 = 1.0e6;

@@ -51,7 +51,8 @@ impl SkinnedMesh {
     /// A message naming the file when it cannot be read, has no skinned mesh, or its legs are
     /// not found.
     pub fn load(path: &Path) -> Result<Self, String> {
-        let gltf = gltf::Gltf::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let gltf = curve_bake::import::gltf::parse_gltf(&bytes, path).map_err(|e| e.to_string())?;
         let buffers =
             curve_bake::import::gltf::read_buffers(&gltf, path).map_err(|e| e.to_string())?;
         Self::from_gltf(&gltf, &buffers, path)

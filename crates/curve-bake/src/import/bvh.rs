@@ -80,10 +80,12 @@ impl Bvh {
             .enumerate()
             .flat_map(|(i, l)| l.split_whitespace().map(move |t| (i + 1, t)))
             .peekable();
+        // The end of the file is after its last line.
+        let end = text.lines().count().max(1);
         let mut next = |what: &str| {
             tokens
                 .next()
-                .ok_or((0, format!("unexpected end of file, expected {what}")))
+                .ok_or((end, format!("unexpected end of file, expected {what}")))
         };
         let (line, t) = next("HIERARCHY")?;
         if t != "HIERARCHY" {
@@ -205,13 +207,18 @@ impl Bvh {
                     .map(|c| matches!(c, Channel::PosX | Channel::PosY | Channel::PosZ))
             })
             .collect();
-        let mut frames = Vec::with_capacity(frame_count);
+        if channel_count == 0 {
+            return Err((l, "the hierarchy has no channels".into()));
+        }
+        // The declared count is not trusted for memory: a frame's values take at least two
+        // bytes each, so no more frames than that fit in the text are made room for.
+        let mut frames = Vec::with_capacity(frame_count.min(text.len() / (2 * channel_count) + 1));
         for f in 0..frame_count {
             let mut values = Vec::with_capacity(channel_count);
             for (c, pos) in is_position.iter().enumerate() {
-                let tok = next("a channel value").map_err(|(_, m)| {
+                let tok = next("a channel value").map_err(|(line, m)| {
                     (
-                        0,
+                        line,
                         format!("frame {f}: {m} ({} of {channel_count} values)", c),
                     )
                 })?;

@@ -82,6 +82,18 @@ fn parse_error(path: &Path, message: String) -> BakeError {
     }
 }
 
+/// Parses the bytes of a glTF file (`.glb` or `.gltf`; `path` names it in errors), refusing
+/// first what the `gltf` crate trusts without checking and panics on (accessors of the wrong
+/// type or none, channels targeting nothing; predict-core's check, which its terrain loader
+/// uses too).
+///
+/// # Errors
+/// [`BakeError::Parse`] naming the file and what is wrong.
+pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<gltf::Gltf, BakeError> {
+    predict_core::terrain::parse_gltf(bytes)
+        .map_err(|m| parse_error(path, format!("not a valid glTF file: {m}")))
+}
+
 /// The bytes of every buffer of the glTF file at `path`, indexed as `gltf.buffers()`: the GLB's
 /// binary chunk, a base64 data URI, or a file beside the glTF. Images are never read.
 ///
@@ -89,8 +101,20 @@ fn parse_error(path: &Path, message: String) -> BakeError {
 /// [`BakeError::Io`] for a buffer file that cannot be read, [`BakeError::Parse`] naming the
 /// buffer when it is missing, undecodable or shorter than it declares.
 pub fn read_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, BakeError> {
+    read_buffers_in(
+        gltf,
+        path,
+        Some(path.parent().unwrap_or_else(|| Path::new("."))),
+    )
+}
+
+/// [`read_buffers`], buffer files looked for in `dir` (refused without one).
+fn read_buffers_in(
+    gltf: &gltf::Gltf,
+    path: &Path,
+    dir: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, BakeError> {
     use base64::Engine as _;
-    let dir = path.parent().unwrap_or_else(|| Path::new("."));
     let mut all = Vec::with_capacity(gltf.buffers().len());
     for buffer in gltf.buffers() {
         let index = buffer.index();
@@ -113,10 +137,18 @@ pub fn read_buffers(gltf: &gltf::Gltf, path: &Path) -> Result<Vec<Vec<u8>>, Bake
                         .decode(encoded)
                         .map_err(|e| parse_error(path, format!("buffer {index}: base64: {e}")))?
                 }
-                None => std::fs::read(dir.join(uri)).map_err(|source| BakeError::Io {
-                    path: dir.join(uri),
-                    source,
-                })?,
+                None => {
+                    let Some(dir) = dir else {
+                        return Err(parse_error(
+                            path,
+                            format!("buffer {index}: a separate file ({uri}) read from memory"),
+                        ));
+                    };
+                    std::fs::read(dir.join(uri)).map_err(|source| BakeError::Io {
+                        path: dir.join(uri),
+                        source,
+                    })?
+                }
             },
         };
         if bytes.len() < buffer.length() {
@@ -142,14 +174,27 @@ impl GltfClips {
     /// whose keys are unsorted, non-finite or mismatched in count (naming the animation, node
     /// and property), or a file without animations.
     pub fn load(path: &Path) -> Result<Self, BakeError> {
-        let gltf = gltf::Gltf::open(path).map_err(|e| match e {
-            gltf::Error::Io(source) => BakeError::Io {
-                path: path.to_path_buf(),
-                source,
-            },
-            other => parse_error(path, format!("not a valid glTF file: {other}")),
+        let bytes = std::fs::read(path).map_err(|source| BakeError::Io {
+            path: path.to_path_buf(),
+            source,
         })?;
+        let gltf = parse_gltf(&bytes, path)?;
         let buffers = read_buffers(&gltf, path)?;
+        Self::from_gltf(&gltf, &buffers, path)
+    }
+
+    /// As [`load`](Self::load), from a `.glb` or a `.gltf` with embedded buffers already in
+    /// memory; `path` names it in errors.
+    ///
+    /// # Errors
+    /// As [`load`](Self::load); a buffer in a separate file is refused.
+    pub fn from_slice(bytes: &[u8], path: &Path) -> Result<Self, BakeError> {
+        let gltf = parse_gltf(bytes, path)?;
+        let buffers = read_buffers_in(&gltf, path, None)?;
+        Self::from_gltf(&gltf, &buffers, path)
+    }
+
+    fn from_gltf(gltf: &gltf::Gltf, buffers: &[Vec<u8>], path: &Path) -> Result<Self, BakeError> {
         let doc = &gltf.document;
         let n = doc.nodes().len();
         let names: Vec<String> = doc
@@ -160,9 +205,16 @@ impl GltfClips {
             })
             .collect();
         let mut parents = vec![None; n];
+        let mut children = vec![Vec::new(); n];
         for node in doc.nodes() {
             for child in node.children() {
-                parents[child.index()] = Some(node.index());
+                if parents[child.index()].replace(node.index()).is_some() {
+                    return Err(parse_error(
+                        path,
+                        format!("node {} has two parents", names[child.index()]),
+                    ));
+                }
+                children[node.index()].push(child.index());
             }
         }
         let rest: Vec<Trs> = doc
@@ -184,20 +236,16 @@ impl GltfClips {
                 ));
             }
         }
-        // Parents first: repeatedly take nodes whose parent is placed.
+        // Parents first: down from every root, each node after its parent. A node no root
+        // reaches is in a cycle.
         let mut order = Vec::with_capacity(n);
-        let mut placed = vec![false; n];
-        while order.len() < n {
-            let before = order.len();
-            for i in 0..n {
-                if !placed[i] && parents[i].is_none_or(|p| placed[p]) {
-                    placed[i] = true;
-                    order.push(i);
-                }
-            }
-            if order.len() == before {
-                return Err(parse_error(path, "the node hierarchy has a cycle".into()));
-            }
+        let mut stack: Vec<usize> = (0..n).filter(|&i| parents[i].is_none()).collect();
+        while let Some(i) = stack.pop() {
+            order.push(i);
+            stack.extend_from_slice(&children[i]);
+        }
+        if order.len() < n {
+            return Err(parse_error(path, "the node hierarchy has a cycle".into()));
         }
         let joints: Vec<usize> = match doc.skins().next() {
             Some(skin) => skin.joints().map(|j| j.index()).collect(),

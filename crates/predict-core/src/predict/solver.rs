@@ -19,6 +19,7 @@ use crate::phase::MAX_FEET;
 use crate::reactive::{ReactiveConfig, ReactiveFootIk};
 use crate::targets::{FootTarget, IkTargets, approach};
 use crate::terrain::Terrain;
+use crate::MAX_COORDINATE;
 
 /// The animated foot of one leg this frame, root space (+Z forward, +Y up), before any IK: what
 /// the solver reads of the pose (the leg's hip and knee are the caller's, for its own IK).
@@ -149,7 +150,8 @@ pub enum SolveError {
         /// Values expected.
         expected: usize,
     },
-    /// An input field is NaN or infinite (or `dt` negative); the field is named.
+    /// An input field is NaN or infinite, `dt` is negative, the rotation is zero, or a position
+    /// or velocity is past [`MAX_COORDINATE`](crate::MAX_COORDINATE); the field is named.
     BadInput(&'static str),
     /// A solver was asked for no feet or more than [`MAX_FEET`].
     SolverFeet {
@@ -180,7 +182,11 @@ impl fmt::Display for SolveError {
                 write!(f, "{found} clip times given, {expected} expected")
             }
             Self::BadInput(field) => {
-                write!(f, "frame input `{field}` is not finite (or dt is negative)")
+                write!(
+                    f,
+                    "frame input `{field}` is NaN, infinite or out of range (a negative dt, a zero \
+                     rotation, a coordinate past MAX_COORDINATE)"
+                )
             }
             Self::SolverFeet { found } => {
                 write!(
@@ -715,15 +721,8 @@ impl FootIk {
         let root = input.root_position;
         let rot = input.root_rotation.normalize();
         let mut raw = [Vec3::ZERO; MAX_FEET];
-        let mut reach = root.abs();
         for (f, r) in raw.iter_mut().enumerate().take(n) {
-            let leg = &input.legs[f];
-            *r = root + rot * leg.ankle;
-            reach += 2.0 * (leg.ankle.abs() + leg.toe.abs());
-        }
-        if !reach.is_finite() {
-            // Finite numbers whose world positions might not be (past `f32`'s range).
-            return Err(SolveError::BadInput("legs"));
+            *r = root + rot * input.legs[f].ankle;
         }
         // Nothing fails past this point: a refused terrain query is a rejected prediction or a
         // reactive trace that met nothing, so an error leaves the solver as it was.
@@ -748,7 +747,10 @@ impl FootIk {
                     &own[..clip_count]
                 }
                 ClipTimes::Blended { up_to_down, .. } => {
-                    unmixed = group.unmix(up_to_down[f]);
+                    // No swing has more time left than the blended cycle, nor less than none:
+                    // a value past either is read as the end it passed.
+                    let left = up_to_down[f].max(0.0).min(group.blended_length());
+                    unmixed = group.unmix(left);
                     &unmixed
                 }
             };
@@ -1394,7 +1396,11 @@ fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
     if let RootPrediction::Trajectory(points) = input.root_prediction {
         let mut last = 0.0;
         for p in points {
-            if !(p.time > last && p.time.is_finite() && p.position.is_finite() && p.yaw.is_finite())
+            if !(p.time > last
+                && p.time.is_finite()
+                && p.position.is_finite()
+                && p.position.abs().max_element() <= MAX_COORDINATE
+                && p.yaw.is_finite())
             {
                 return Err(SolveError::BadInput("root_prediction"));
             }
@@ -1410,18 +1416,21 @@ fn validate_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
     name_bad_input(input)
 }
 
-/// Whether every number of `input` is finite, `dt` is not negative and the rotation is not
-/// zero, in lanes and with one branch for all: the check every frame pays. A NaN or infinity
-/// anywhere makes its lane's sum NaN or infinite. A sum that overflows from finite numbers
-/// only sends the frame to [`name_bad_input`], which finds nothing wrong.
+/// Whether every number of `input` is finite, `dt` is not negative, the rotation is not zero
+/// and no position or velocity is past [`MAX_COORDINATE`], in lanes and with few branches: the
+/// check every frame pays. A NaN or infinity anywhere makes its lane's sum NaN or infinite. A
+/// sum that overflows from finite numbers (clip times) only sends the frame to
+/// [`name_bad_input`], which finds nothing wrong.
 #[inline]
 fn input_is_sound(input: &FrameInput<'_>) -> bool {
     let mut sum = Vec4::from((input.root_position, input.dt))
         + Vec4::from(input.root_rotation)
         + Vec4::from((input.root_velocity, input.yaw_rate));
+    let mut far = input.root_position.abs().max(input.root_velocity.abs());
     for leg in input.legs {
         let (a, t) = (leg.ankle, leg.toe);
         sum += Vec4::new(a.x, a.y, a.z, t.x) + Vec4::new(t.y, t.z, 0.0, 0.0);
+        far = far.max(a.abs()).max(t.abs());
     }
     let times: f32 = match input.times {
         ClipTimes::PerClip(t) => t.iter().sum(),
@@ -1433,6 +1442,7 @@ fn input_is_sound(input: &FrameInput<'_>) -> bool {
     (sum + Vec4::new(input.run_weight, times, 0.0, 0.0)).is_finite()
         && input.dt >= 0.0
         && input.root_rotation.length_squared() >= 1e-12
+        && far.max_element() <= MAX_COORDINATE
 }
 
 /// The first field of `input` that [`input_is_sound`] refused, as the error naming it (`Ok`
@@ -1442,13 +1452,14 @@ fn name_bad_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
     if !(input.dt.is_finite() && input.dt >= 0.0) {
         return Err(SolveError::BadInput("dt"));
     }
-    if !input.root_position.is_finite() {
+    let near = |v: Vec3| v.is_finite() && v.abs().max_element() <= MAX_COORDINATE;
+    if !near(input.root_position) {
         return Err(SolveError::BadInput("root_position"));
     }
     if !input.root_rotation.is_finite() || input.root_rotation.length_squared() < 1e-12 {
         return Err(SolveError::BadInput("root_rotation"));
     }
-    if !input.root_velocity.is_finite() {
+    if !near(input.root_velocity) {
         return Err(SolveError::BadInput("root_velocity"));
     }
     if !input.yaw_rate.is_finite() {
@@ -1458,7 +1469,7 @@ fn name_bad_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
         return Err(SolveError::BadInput("run_weight"));
     }
     for leg in input.legs {
-        if !(leg.ankle.is_finite() && leg.toe.is_finite()) {
+        if !(near(leg.ankle) && near(leg.toe)) {
             return Err(SolveError::BadInput("legs"));
         }
     }
@@ -1498,7 +1509,7 @@ mod tests {
     }
 
     #[test]
-    fn each_bad_input_is_named_and_huge_finite_ones_pass() {
+    fn each_bad_input_is_named_and_huge_clip_times_pass() {
         let leg = LegPose {
             ankle: Vec3::new(0.1, 0.1, 0.0),
             toe: Vec3::new(0.1, 0.0, 0.15),
@@ -1564,12 +1575,29 @@ mod tests {
             }),
             named("times")
         );
-        // Finite numbers whose sum overflows are still valid.
+        // Positions and velocities past MAX_COORDINATE are refused, each named.
+        let far = 2.0 * MAX_COORDINATE;
+        assert_eq!(bad(&|i| i.root_position.x = -far), named("root_position"));
+        assert_eq!(bad(&|i| i.root_velocity.y = far), named("root_velocity"));
         let huge = [LegPose {
-            ankle: Vec3::splat(f32::MAX),
-            toe: Vec3::splat(f32::MAX),
+            ankle: Vec3::new(0.1, 0.1, far),
+            toe: Vec3::new(0.1, 0.0, 0.15),
         }; 2];
-        assert!(!input_is_sound(&input(&huge, good.times)));
-        assert_eq!(validate_input(&input(&huge, good.times)), Ok(()));
+        assert_eq!(validate_input(&input(&huge, good.times)), named("legs"));
+        let points = [TrajectoryPoint {
+            time: 0.5,
+            position: Vec3::new(0.0, 0.0, far),
+            yaw: 0.0,
+        }];
+        let mut i = good;
+        i.root_prediction = RootPrediction::Trajectory(&points);
+        assert_eq!(validate_input(&i), named("root_prediction"));
+        let near = Vec3::splat(MAX_COORDINATE);
+        assert_eq!(bad(&|i| i.root_position = near), Ok(()));
+        // Finite clip times whose sum overflows are still valid.
+        let times = [f32::MAX, f32::MAX];
+        let huge = input(&legs, ClipTimes::PerClip(&times));
+        assert!(!input_is_sound(&huge));
+        assert_eq!(validate_input(&huge), Ok(()));
     }
 }

@@ -102,8 +102,9 @@ impl<T: Copy + Default> Stack<T> {
 /// Static triangle terrain with a bounding volume hierarchy.
 ///
 /// Triangles are stored in BVH order: the triangle indices that hits report refer to
-/// [`triangles`](Self::triangles), not to the input order. Degenerate (zero-area) triangles are
-/// dropped and counted ([`skipped_degenerate`](Self::skipped_degenerate)).
+/// [`triangles`](Self::triangles), not to the input order. Degenerate triangles (zero area, or an
+/// area past `f32`'s range) and triangles with a corner past [`MAX_COORDINATE`](crate::MAX_COORDINATE)
+/// are dropped and counted ([`skipped_degenerate`](Self::skipped_degenerate)).
 ///
 /// Memory: a 4-wide BVH, 128 bytes per inner node (its children), leaves of up to 8 triangles.
 #[derive(Clone, Debug)]
@@ -369,7 +370,7 @@ impl TriangleTerrain {
         self.mesh.triangle(i)
     }
 
-    /// How many degenerate triangles the input had (dropped).
+    /// How many degenerate or out-of-range triangles the input had (dropped).
     #[must_use]
     pub fn skipped_degenerate(&self) -> usize {
         self.skipped

@@ -35,7 +35,8 @@ impl Mesh {
             }
             let [a, b, c] = t.map(|v| vertices[v as usize]);
             let n = (b - a).cross(c - a);
-            if n.length_squared() > 0.0 && n.is_finite() {
+            let far = a.abs().max(b.abs()).max(c.abs()).max_element();
+            if n.length_squared() > 0.0 && n.is_finite() && far <= crate::MAX_COORDINATE {
                 kept.push(*t);
             } else {
                 skipped += 1;

@@ -81,7 +81,13 @@ pub use brute::BruteForceTerrain;
 pub(crate) use brute::BruteForceTerrain;
 pub use bvh::TriangleTerrain;
 #[cfg(feature = "gltf")]
-pub use gltf_load::{GltfTerrainError, gltf_triangles, load_gltf_terrain};
+#[doc(hidden)]
+pub use gltf_load::parse_gltf;
+#[cfg(feature = "gltf")]
+pub use gltf_load::{
+    GltfTerrainError, gltf_triangles, gltf_triangles_from_slice, load_gltf_terrain,
+    load_gltf_terrain_from_slice,
+};
 #[cfg(not(feature = "internals"))]
 pub(crate) use patch::TrianglePatch;
 #[cfg(feature = "internals")]
