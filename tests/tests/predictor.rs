@@ -445,3 +445,83 @@ fn quadruped_trots_over_bumps_with_four_predicted_feet() {
         assert!(*n >= 5, "foot {f} planned {n} swings");
     }
 }
+
+/// Clips not kept in step (`ClipTimes::Unsynced`, as Bevy plays them), the walk sped up by 1.5:
+/// each swing's predicted duration is its remaining clip time over the speed, and the foot
+/// touches down where and when it was predicted to.
+#[test]
+fn an_unsynced_clip_at_its_own_speed_lands_when_predicted() {
+    let terrain = scenes::single_box(10, 3.37).terrain().unwrap();
+    let config = PredictConfig::default();
+    let c = Character::generated();
+    let clips = [&c.walk];
+    let speed = 1.5f32;
+    let mut ik = FootIk::new(2).unwrap();
+    let (mut pending, mut prev_swing) = ([None::<(Vec3, f32)>; 2], [false; 2]);
+    let (mut lifts, mut arrivals) = (0, 0);
+    let fps = 60.0;
+    for k in 0..(6.0 * fps) as usize {
+        let t = k as f32 / fps;
+        let times = [(t * speed) % c.walk.length()];
+        let legs = [0, 1].map(|s| {
+            gait::leg_pose(
+                &c.rig,
+                s,
+                c.walk.ankle_root_space(s, times[0]),
+                c.walk.toe_root_space(s, times[0]),
+            )
+            .foot()
+        });
+        let input = FrameInput {
+            dt: if k == 0 { 0.0 } else { 1.0 / fps },
+            root_position: Vec3::new(0.0, 0.0, 1.4 * speed * t),
+            root_rotation: Quat::IDENTITY,
+            root_velocity: Vec3::Z * 1.4 * speed,
+            yaw_rate: 0.0,
+            clips: &clips,
+            weights: &[1.0],
+            times: ClipTimes::Unsynced {
+                times: &times,
+                speeds: &[speed],
+            },
+            legs: &legs,
+            run_weight: 0.0,
+            moving: true,
+            root_prediction: Default::default(),
+        };
+        let out = *ik.update(&input, &terrain, &config).unwrap();
+        for f in 0..2 {
+            let d = &ik.debug()[f];
+            if out.lifted_off(f) {
+                let own = c.walk.phases.remaining_swing(f, times[0]);
+                assert!(
+                    (d.predicted_duration - own / speed).abs() < 1e-4,
+                    "foot {f}: {} s predicted, {} s of clip at {speed}×",
+                    d.predicted_duration,
+                    own
+                );
+                pending[f] = d.plan.map(|p| (p.landing, t + d.predicted_duration));
+                lifts += 1;
+            }
+            if prev_swing[f] && !out.in_swing[f] {
+                if let Some((landing, due)) = pending[f].take() {
+                    let at = out.targets.feet()[f].ankle_world;
+                    assert!(
+                        at.distance(landing) < 1e-3,
+                        "foot {f} touched down at {at}, predicted {landing}"
+                    );
+                    assert!(
+                        (t - due).abs() <= 1.0 / fps + 1e-4,
+                        "landed at {t}, due {due}"
+                    );
+                    arrivals += 1;
+                }
+            }
+            prev_swing[f] = out.in_swing[f];
+        }
+    }
+    assert!(
+        lifts >= 8 && arrivals >= 6,
+        "{lifts} lift-offs, {arrivals} arrivals"
+    );
+}

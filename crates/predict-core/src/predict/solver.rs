@@ -10,6 +10,7 @@ use super::landing::{Landing, LandingQuery, LandingTrace, find_landing, foot_yaw
 use super::smootherstep;
 use super::swing::SwingPlan;
 use super::transitions::{SwingEnds, SwingProfile, profile_swing};
+use crate::MAX_COORDINATE;
 use crate::blend::{BlendError, MAX_BLEND_CLIPS, PerClip, SyncGroup};
 use crate::clip::Clip;
 use crate::config::{ConfigError, PredictConfig};
@@ -19,7 +20,6 @@ use crate::phase::MAX_FEET;
 use crate::reactive::{ReactiveConfig, ReactiveFootIk};
 use crate::targets::{FootTarget, IkTargets, approach};
 use crate::terrain::Terrain;
-use crate::MAX_COORDINATE;
 
 /// The animated foot of one leg this frame, root space (+Z forward, +Y up), before any IK: what
 /// the solver reads of the pose (the leg's hip and knee are the caller's, for its own IK).
@@ -34,8 +34,20 @@ pub struct LegPose {
 /// Where each clip of the blend is in its cycle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ClipTimes<'a> {
-    /// Each clip's own time, seconds (engines such as Bevy expose these).
+    /// Each clip's own time, seconds, the clips kept in one sync group (a follower plays at
+    /// the leader's progress, as Unreal's sync groups and this crate's evaluator play them).
     PerClip(&'a [f32]),
+    /// Each clip's own time, seconds, and its own playback speed (1 is its authored pace; 0,
+    /// paused), the clips not kept in step: each plays on at its own speed, as Bevy's
+    /// `AnimationPlayer` plays the animations of a graph. A swing's real time to landing is each
+    /// clip's remaining swing over its speed, blended by the weights. A clip played backwards is
+    /// not predicted: give its speed as 0 (a negative speed is refused).
+    Unsynced {
+        /// Each clip's time, seconds.
+        times: &'a [f32],
+        /// Each clip's playback speed, finite and not negative.
+        speeds: &'a [f32],
+    },
     /// Only the blended curve values are known (Unreal's anim graph): `CurrentAnimTime` and each
     /// foot's `UptoDown`; every clip's own values are un-mixed from them (SPEC §3).
     Blended {
@@ -691,8 +703,21 @@ impl FootIk {
         let clip_count = if ONE { 1 } else { group.len() };
         // Each clip's time (each foot's remaining swing in every clip's own time follows, foot
         // by foot).
+        // The clips' own speeds when they are not kept in step.
+        let speeds: Option<&[f32]> = match input.times {
+            ClipTimes::Unsynced { times, speeds } => {
+                if speeds.len() != times.len() {
+                    return Err(SolveError::TimesCount {
+                        found: speeds.len(),
+                        expected: times.len(),
+                    });
+                }
+                Some(speeds)
+            }
+            _ => None,
+        };
         let times: PerClip = match input.times {
-            ClipTimes::PerClip(t) => {
+            ClipTimes::PerClip(t) | ClipTimes::Unsynced { times: t, .. } => {
                 if t.len() != clip_count {
                     return Err(SolveError::TimesCount {
                         found: t.len(),
@@ -740,7 +765,7 @@ impl FootIk {
             let mut own = [0.0f32; MAX_BLEND_CLIPS];
             let unmixed;
             let remaining: &[f32] = match input.times {
-                ClipTimes::PerClip(_) => {
+                ClipTimes::PerClip(_) | ClipTimes::Unsynced { .. } => {
                     for (i, c) in clips.iter().enumerate() {
                         own[i] = c.phases.remaining_swing(f, times[i]);
                     }
@@ -754,13 +779,15 @@ impl FootIk {
                     &unmixed
                 }
             };
-            let (r_leader, mixed) = swing_timing(&group, remaining);
+            let (r_leader, mixed) = swing_timing(&group, remaining, speeds);
             let swinging = mixed > 1e-6 && r_leader > 0.0;
             let was = self.feet[f].in_swing;
             if swinging && !was {
                 let config = &self.foot_config(f, config);
                 let remaining = group.per_clip(remaining);
-                self.lift(f, input, &group, &times, &remaining, &raw, terrain, config);
+                self.lift(
+                    f, input, &group, &times, &remaining, speeds, &raw, terrain, config,
+                );
             } else if !swinging && was {
                 let config = &self.foot_config(f, config);
                 self.land(f, input, &raw, terrain, config);
@@ -968,10 +995,15 @@ impl FootIk {
         }
         let leader = group.leader();
         let phases = &input.clips.get(leader)?.phases;
+        // The leader's own time over the next frame.
+        let step = match input.times {
+            ClipTimes::Unsynced { speeds, .. } => input.dt * speeds.get(leader).copied()?,
+            _ => input.dt,
+        };
         // Most frames no foot is due: the box's set-up only for those that are.
         let mut lifting = 0u8;
         for (f, foot) in self.feet[..self.count].iter().enumerate() {
-            if !foot.in_swing && phases.lifts_within(f, times[leader], input.dt) {
+            if !foot.in_swing && phases.lifts_within(f, times[leader], step) {
                 lifting |= 1 << f;
             }
         }
@@ -1118,11 +1150,12 @@ impl FootIk {
         group: &SyncGroup,
         times: &PerClip,
         remaining: &PerClip,
+        speeds: Option<&[f32]>,
         raw: &[Vec3; MAX_FEET],
         terrain: &T,
         config: &PredictConfig,
     ) {
-        let r = real_remaining(group, remaining);
+        let r = swing_timing(group, remaining, speeds).0;
         // Step 1: the raw landing, from each clip's own curves at its own landing time.
         let mut ankles = [Vec3::ZERO; MAX_BLEND_CLIPS];
         let mut toes = [Vec3::ZERO; MAX_BLEND_CLIPS];
@@ -1297,27 +1330,28 @@ impl FootIk {
     }
 }
 
-/// Real seconds until landing from each clip's own remaining swing time (see `update`).
+/// Real seconds until landing from each clip's own remaining swing time (see `update`), and
+/// the blend of the clips' remaining swings (the engine's mixed `UptoDown`,
+/// [`SyncGroup::mix`]), in one pass over the clips. In a sync group a clip's remaining time
+/// `r` lasts `r·T_leader/T`; unsynced (`speeds`), `r/speed`, and a paused clip gives none.
 #[inline(always)]
-fn real_remaining(group: &SyncGroup, remaining: &PerClip) -> f32 {
-    swing_timing(group, remaining).0
-}
-
-/// [`real_remaining`], and the blend of the clips' remaining swings (the engine's mixed
-/// `UptoDown`, [`SyncGroup::mix`]), in one pass over the clips.
-#[inline(always)]
-fn swing_timing(group: &SyncGroup, remaining: &[f32]) -> (f32, f32) {
+fn swing_timing(group: &SyncGroup, remaining: &[f32], speeds: Option<&[f32]>) -> (f32, f32) {
     let leader_length = group.lengths()[group.leader()];
     let (mut sum, mut weight, mut mixed) = (0.0, 0.0, 0.0);
-    for ((&w, &len), &r) in group
+    for (i, ((&w, &len), &r)) in group
         .weights()
         .iter()
         .zip(group.lengths())
         .zip(remaining.iter())
+        .enumerate()
     {
         mixed += w * r;
-        if w > 0.0 && r > 0.0 {
-            sum += w * r * leader_length / len;
+        let (num, den) = match speeds {
+            None => (leader_length, len),
+            Some(s) => (1.0, s[i]),
+        };
+        if w > 0.0 && r > 0.0 && den > 0.0 {
+            sum += w * r * num / den;
             weight += w;
         }
     }
@@ -1432,8 +1466,14 @@ fn input_is_sound(input: &FrameInput<'_>) -> bool {
         sum += Vec4::new(a.x, a.y, a.z, t.x) + Vec4::new(t.y, t.z, 0.0, 0.0);
         far = far.max(a.abs()).max(t.abs());
     }
+    // The least speed, or 0 (a NaN speed makes the sum NaN).
+    let mut least_speed = 0.0f32;
     let times: f32 = match input.times {
         ClipTimes::PerClip(t) => t.iter().sum(),
+        ClipTimes::Unsynced { times, speeds } => {
+            least_speed = speeds.iter().copied().fold(0.0, f32::min);
+            times.iter().sum::<f32>() + speeds.iter().sum::<f32>()
+        }
         ClipTimes::Blended {
             current_anim_time,
             up_to_down,
@@ -1441,6 +1481,7 @@ fn input_is_sound(input: &FrameInput<'_>) -> bool {
     };
     (sum + Vec4::new(input.run_weight, times, 0.0, 0.0)).is_finite()
         && input.dt >= 0.0
+        && least_speed >= 0.0
         && input.root_rotation.length_squared() >= 1e-12
         && far.max_element() <= MAX_COORDINATE
 }
@@ -1474,8 +1515,15 @@ fn name_bad_input(input: &FrameInput<'_>) -> Result<(), SolveError> {
         }
     }
     match input.times {
-        ClipTimes::PerClip(t) if t.iter().any(|v| !v.is_finite()) => {
+        ClipTimes::PerClip(t) | ClipTimes::Unsynced { times: t, .. }
+            if t.iter().any(|v| !v.is_finite()) =>
+        {
             Err(SolveError::BadInput("times"))
+        }
+        ClipTimes::Unsynced { speeds, .. }
+            if speeds.iter().any(|v| !(v.is_finite() && *v >= 0.0)) =>
+        {
+            Err(SolveError::BadInput("times.speeds"))
         }
         ClipTimes::Blended {
             current_anim_time,
@@ -1575,6 +1623,14 @@ mod tests {
             }),
             named("times")
         );
+        let unsynced = |times: &'static [f32], speeds: &'static [f32]| {
+            bad(&|i| i.times = ClipTimes::Unsynced { times, speeds })
+        };
+        assert_eq!(unsynced(&[0.2, 0.4], &[1.0, 0.0]), Ok(()));
+        assert_eq!(unsynced(&[0.2, f32::NAN], &[1.0, 1.0]), named("times"));
+        assert_eq!(unsynced(&[0.2, 0.4], &[1.0, -0.5]), named("times.speeds"));
+        assert_eq!(unsynced(&[0.2], &[f32::NAN]), named("times.speeds"));
+        assert_eq!(unsynced(&[0.2], &[f32::INFINITY]), named("times.speeds"));
         // Positions and velocities past MAX_COORDINATE are refused, each named.
         let far = 2.0 * MAX_COORDINATE;
         assert_eq!(bad(&|i| i.root_position.x = -far), named("root_position"));
