@@ -39,14 +39,15 @@ step "clippy, warnings denied"
 cargo clippy --workspace --all-targets -- -D warnings
 
 step "docs: every public item documented, no rustdoc warnings"
-RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core -p curve-bake --no-deps
+RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core -p curve-bake -p predict-bevy --no-deps
 
 step "core without obvhs (the no_std BVH builder), on the host"
 cargo test -p predict-core --no-default-features --features std
 
 step "benchmarks compile"
-# The viewer has no benchmarks; leaving it out saves a release build of wgpu and egui.
-cargo bench --workspace --exclude viewer --no-run
+# The viewer has no benchmarks, and the Bevy plugin's is run by hand (BENCHMARKS.md): leaving
+# them out saves release builds of wgpu, egui and Bevy.
+cargo bench --workspace --exclude viewer --exclude predict-bevy --no-run
 
 step "a new project's view: predict-core and curve-bake packaged, depended on from outside"
 # Fresh resolutions (the newest versions, then the lowest our manifests allow) in a temporary

@@ -31,8 +31,9 @@ pub const JOINTS: [&str; 11] = [
     "Head",
 ];
 
-/// Node index of each joint's parent (node 0 is the scene root "Armature").
-const PARENTS: [usize; 11] = [0, 1, 2, 3, 4, 1, 6, 7, 8, 1, 10];
+/// Node index of each joint's parent (node 0 is the scene root "Armature"; joint `j` is node
+/// `j + 1`).
+pub const PARENTS: [usize; 11] = [0, 1, 2, 3, 4, 1, 6, 7, 8, 1, 10];
 
 /// The clips the file holds: idle, then walk and run in [`predict_core::clip::Direction::ALL`]
 /// order.
@@ -65,6 +66,13 @@ fn joint_positions(rig: &Rig, clip: &Clip, t: f32) -> [Vec3; 11] {
     p[9] = hips + Vec3::Y * 0.3;
     p[10] = hips + Vec3::Y * 0.62;
     p
+}
+
+/// Every joint's translation relative to its parent ([`PARENTS`]; the hips' relative to the
+/// root) at clip time `t`: what the file's animation keys. The joints are never rotated.
+#[must_use]
+pub fn joint_locals(rig: &Rig, clip: &Clip, t: f32) -> [Vec3; 11] {
+    locals(&joint_positions(rig, clip, t))
 }
 
 /// Local translations (relative to each joint's parent) from world positions.
