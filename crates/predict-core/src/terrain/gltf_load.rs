@@ -330,9 +330,9 @@ pub fn parse_gltf(bytes: &[u8]) -> Result<gltf::Gltf, String> {
         }
     }
     let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| e.to_string())?;
-    unchecked_indices(raw.document.as_json())?;
-    let document =
-        gltf::Document::from_json(raw.document.into_json()).map_err(|e| e.to_string())?;
+    let root = raw.document.into_json();
+    unchecked_indices(&root)?;
+    let document = gltf::Document::from_json(root).map_err(|e| e.to_string())?;
     Ok(gltf::Gltf {
         document,
         blob: raw.blob,
