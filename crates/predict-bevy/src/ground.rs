@@ -10,7 +10,7 @@ use predict_core::glam::Vec3;
 use predict_core::terrain::TriangleTerrain;
 
 /// Marks ground the feet stand on: a mesh entity (one with [`Mesh3d`]), or an entity whose
-/// descendants' meshes are all ground (a level's `SceneRoot`: its meshes are marked as they
+/// descendants' meshes are all ground (a level's `WorldAssetRoot`: its meshes are marked as they
 /// spawn). The meshes must stay readable in the main world (`RenderAssetUsages::MAIN_WORLD`,
 /// which Bevy's glTF loader and `Mesh::new(…, RenderAssetUsages::default())` give).
 #[derive(Component, Clone, Copy, Debug, Default)]

@@ -38,6 +38,8 @@
 #![warn(missing_docs)]
 
 mod clip_asset;
+#[cfg(feature = "gizmos")]
+pub mod gizmos;
 mod ground;
 mod rig;
 mod solve;
@@ -169,5 +171,17 @@ impl Plugin for PredictFootIkPlugin {
                         .in_set(FootIkSystems::Ground),
                 ),
             );
+    }
+
+    fn finish(&self, app: &mut App) {
+        // Drawn only where the app draws gizmos (DefaultPlugins has GizmoPlugin).
+        #[cfg(feature = "gizmos")]
+        if app.is_plugin_added::<bevy_gizmos::GizmoPlugin>() {
+            use bevy_gizmos::AppGizmoBuilder as _;
+            app.init_gizmo_group::<gizmos::FootIkGizmos>()
+                .add_systems(PostUpdate, gizmos::draw.after(FootIkSystems::Solve));
+        }
+        #[cfg(not(feature = "gizmos"))]
+        let _ = app;
     }
 }

@@ -40,6 +40,8 @@ pub struct FootIkSolver {
     under_pelvis: [bool; MAX_FEET],
     /// The root's position and yaw last frame (for a velocity the game did not give).
     last: Option<(Vec3, f32)>,
+    /// The root's position this frame, world space.
+    root: Vec3,
     legs: [LegPose; MAX_FEET],
     edits: Edits,
     /// Whether [`pose_joints`] undoes `edits` this frame instead of writing them.
@@ -93,6 +95,12 @@ impl FootIkSolver {
     #[must_use]
     pub fn rig(&self) -> &FootIkRig {
         &self.rig
+    }
+
+    /// The character's root (its entity's translation) this frame, world space.
+    #[must_use]
+    pub fn root_position(&self) -> Vec3 {
+        self.root
     }
 
     /// Each leg's animated ankle and toe this frame, root space (before IK).
@@ -351,6 +359,7 @@ fn make_solver(
         toe_offsets,
         under_pelvis,
         last: None,
+        root: Vec3::ZERO,
         legs: [LegPose::default(); MAX_FEET],
         edits: Edits::default(),
         restoring: false,
@@ -452,6 +461,7 @@ impl FootIkSolver {
             _ => (Vec3::ZERO, 0.0),
         };
         self.last = Some((root.translation, yaw));
+        self.root = root.translation;
 
         // The baked clips that are playing, by graph node, with their weights, times and speeds.
         let mut found: [(AnimationNodeIndex, &Clip, f32, f32, f32); MAX_BLEND_CLIPS] =

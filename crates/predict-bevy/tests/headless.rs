@@ -5,179 +5,27 @@
 //! the legs read from the clips' curves instead of the skeleton.
 #![allow(clippy::needless_range_loop)] // per-foot arrays indexed together
 
-use std::time::Duration;
+use core::time::Duration;
 
-use bevy_animation::animation_curves::{AnimatableCurve, AnimatableKeyframeCurve};
-use bevy_animation::graph::{AnimationGraph, AnimationGraphHandle, AnimationNodeIndex};
-use bevy_animation::{
-    AnimatedBy, AnimationClip, AnimationPlayer, AnimationPlugin, AnimationTargetId, animated_field,
-};
-use bevy_app::{App, TaskPoolPlugin, Update};
-use bevy_asset::{AssetApp, AssetPlugin, Assets, RenderAssetUsages};
+use bevy_animation::AnimationPlayer;
+use bevy_app::Update;
+use bevy_asset::{AssetPlugin, Assets};
 use bevy_ecs::prelude::*;
-use bevy_mesh::{Indices, Mesh, Mesh3d, PrimitiveTopology};
-use bevy_time::{Time, TimePlugin, TimeUpdateStrategy};
-use bevy_transform::TransformPlugin;
+use bevy_time::Time;
 use bevy_transform::components::{GlobalTransform, Transform};
 use predict_bevy::predict_core::clip::{Clip, Gait};
 use predict_bevy::predict_core::config::PredictConfig;
 use predict_bevy::predict_core::glam::{Quat, Vec3};
 use predict_bevy::predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
 use predict_bevy::predict_core::terrain::TriangleTerrain;
-use predict_bevy::{
-    BakedClip, CharacterMotion, FootIkCharacter, FootIkGround, FootIkSolver, GroundTerrain,
-    PredictFootIkPlugin,
-};
-use predict_eval::character_glb::{JOINTS, PARENTS, joint_locals};
+use predict_bevy::{BakedClip, CharacterMotion, FootIkCharacter, FootIkSolver, GroundTerrain};
 use predict_eval::metrics::measure;
 use predict_eval::scenes::{self, Scene};
 use predict_eval::sim::{Character, FootFrame, Frame, RootProfile, Run};
 
-const FPS: f64 = 60.0;
+mod common;
 
-/// The app: time stepped by 1/60 s per update, assets, transforms, animation, the plugin.
-fn app() -> App {
-    app_with(AssetPlugin::default())
-}
-
-/// [`app`] with these asset settings.
-fn app_with(assets: AssetPlugin) -> App {
-    let mut app = App::new();
-    app.add_plugins((
-        TaskPoolPlugin::default(),
-        TimePlugin,
-        TransformPlugin,
-        assets,
-        AnimationPlugin,
-        PredictFootIkPlugin,
-    ))
-    .init_asset::<Mesh>()
-    .insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_secs_f64(
-        1.0 / FPS,
-    )));
-    app
-}
-
-/// The scene's triangles as a mesh entity under an entity marked as ground (as a level's scene
-/// root is): the mark passes to the mesh.
-fn spawn_ground(app: &mut App, scene: &Scene) {
-    let positions: Vec<[f32; 3]> = scene.vertices.iter().map(|v| v.to_array()).collect();
-    let indices: Vec<u32> = scene.triangles.iter().flatten().copied().collect();
-    let mesh = Mesh::new(
-        PrimitiveTopology::TriangleList,
-        RenderAssetUsages::default(),
-    )
-    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
-    .with_inserted_indices(Indices::U32(indices));
-    let handle = app.world_mut().resource_mut::<Assets<Mesh>>().add(mesh);
-    let level = app
-        .world_mut()
-        .spawn((Transform::IDENTITY, FootIkGround))
-        .id();
-    app.world_mut()
-        .spawn((Mesh3d(handle), Transform::IDENTITY, ChildOf(level)));
-}
-
-/// One baked clip of the generated biped as a Bevy clip: every joint's translation keyed at
-/// 60 Hz (the joints are never rotated), as the committed character GLB holds it.
-fn bevy_clip(c: &Character, clip: &Clip, targets: &[AnimationTargetId]) -> AnimationClip {
-    let mut out = AnimationClip::default();
-    let keys = (clip.length() * 60.0).round() as usize;
-    let samples: Vec<(f32, [Vec3; 11])> = (0..=keys)
-        .map(|k| {
-            let t = clip.length() * k as f32 / keys as f32;
-            (t, joint_locals(&c.rig, clip, t))
-        })
-        .collect();
-    for (j, target) in targets.iter().enumerate() {
-        let curve = AnimatableKeyframeCurve::new(samples.iter().map(|(t, l)| (*t, l[j])))
-            .expect("keys in order");
-        out.add_curve_to_target(
-            *target,
-            AnimatableCurve::new(animated_field!(Transform::translation), curve),
-        );
-    }
-    out.set_duration(clip.length());
-    out
-}
-
-struct Biped {
-    character: Entity,
-    joints: Vec<Entity>,
-    walk: AnimationNodeIndex,
-    run: AnimationNodeIndex,
-}
-
-/// The biped's skeleton under a character entity that holds its animation player, its walk
-/// and run in an animation graph, and the plugin's component naming their baked clips.
-fn spawn_biped(app: &mut App, c: &Character) -> Biped {
-    // Each joint's target id: its names from the hips down.
-    let mut paths: Vec<Vec<&str>> = Vec::new();
-    for j in 0..JOINTS.len() {
-        let mut path = match PARENTS[j] {
-            0 => Vec::new(),
-            p => paths[p - 1].clone(),
-        };
-        path.push(JOINTS[j]);
-        paths.push(path);
-    }
-    let targets: Vec<AnimationTargetId> = paths
-        .iter()
-        .map(|p| AnimationTargetId::from_iter(p.iter()))
-        .collect();
-    let world = app.world_mut();
-    let (walk_clip, run_clip) = {
-        let mut clips = world.resource_mut::<Assets<AnimationClip>>();
-        (
-            clips.add(bevy_clip(c, &c.walk, &targets)),
-            clips.add(bevy_clip(c, &c.run, &targets)),
-        )
-    };
-    let mut graph = AnimationGraph::new();
-    let walk = graph.add_clip(walk_clip, 1.0, graph.root);
-    let run = graph.add_clip(run_clip, 1.0, graph.root);
-    let graph = world.resource_mut::<Assets<AnimationGraph>>().add(graph);
-    let (walk_baked, run_baked) = {
-        let mut baked = world.resource_mut::<Assets<BakedClip>>();
-        (
-            baked.add(BakedClip(c.walk.clone())),
-            baked.add(BakedClip(c.run.clone())),
-        )
-    };
-    let character = world
-        .spawn((
-            Transform::IDENTITY,
-            AnimationPlayer::default(),
-            AnimationGraphHandle(graph),
-            FootIkCharacter::new(vec![(walk, walk_baked), (run, run_baked)]),
-            CharacterMotion::default(),
-        ))
-        .id();
-    let rest = joint_locals(&c.rig, &c.idle, 0.0);
-    let mut joints = Vec::new();
-    for j in 0..JOINTS.len() {
-        let parent = match PARENTS[j] {
-            0 => character,
-            p => joints[p - 1],
-        };
-        let e = world
-            .spawn((
-                Name::new(JOINTS[j]),
-                Transform::from_translation(rest[j]),
-                targets[j],
-                AnimatedBy(character),
-                ChildOf(parent),
-            ))
-            .id();
-        joints.push(e);
-    }
-    Biped {
-        character,
-        joints,
-        walk,
-        run,
-    }
-}
+use common::{FPS, app, app_with, spawn_biped, spawn_ground};
 
 /// What one frame recorded: the posed feet, and the input predict-core is fed again with.
 struct Recorded {
@@ -512,4 +360,70 @@ fn a_character_without_legs_says_which_joint_is_missing() {
         .expect("a setup error");
     assert!(problem.0.contains("hip"), "{}", problem.0);
     assert!(problem.0.contains("Hips"), "{}", problem.0);
+}
+
+/// The debug drawing (feature `gizmos`): in a swing over the stairs, every prediction step is
+/// drawn — the raw landing, the landing sweep and its hit, the transition sweeps, the hull.
+#[test]
+fn a_swing_draws_every_prediction_step() {
+    use predict_bevy::gizmos::{DebugSink, LinearRgba, draw_prediction};
+    use predict_bevy::predict_core::glam::Quat as Q;
+
+    #[derive(Default)]
+    struct Count {
+        lines: usize,
+        crosses: usize,
+        boxes: usize,
+    }
+    impl DebugSink for Count {
+        fn draw_line(&mut self, from: Vec3, to: Vec3, _: LinearRgba) {
+            assert!(from.is_finite() && to.is_finite());
+            self.lines += 1;
+        }
+        fn draw_cross(&mut self, at: Vec3, _: f32, _: LinearRgba) {
+            assert!(at.is_finite());
+            self.crosses += 1;
+        }
+        fn draw_box(&mut self, c: Vec3, half: Vec3, r: Q, _: LinearRgba) {
+            assert!(c.is_finite() && half.is_finite() && r.is_finite());
+            self.boxes += 1;
+        }
+    }
+    let c = Character::generated();
+    let mut app = app();
+    spawn_ground(&mut app, &scenes::stairs(15, true));
+    let biped = spawn_biped(&mut app, &c);
+    app.world_mut()
+        .get_mut::<AnimationPlayer>(biped.character)
+        .unwrap()
+        .play(biped.walk)
+        .repeat();
+    let speed = c.walk.root_velocity.z;
+    let character = biped.character;
+    app.add_systems(
+        Update,
+        move |time: Res<Time>, mut q: Query<(&mut Transform, &mut CharacterMotion)>| {
+            let (mut t, mut m) = q.get_mut(character).unwrap();
+            t.translation = Vec3::Z * speed * time.elapsed_secs();
+            m.velocity = Vec3::Z * speed;
+        },
+    );
+    let mut swings = 0;
+    for _ in 0..120 {
+        app.update();
+        let Some(solver) = app.world().get::<FootIkSolver>(character) else {
+            continue;
+        };
+        let mut count = Count::default();
+        draw_prediction(solver, &mut count);
+        if solver.ik().output().in_swing.iter().any(|s| *s) {
+            // At least the raw landing; with a plan, the sweep's box, its hit and line, the hit
+            // and the landing, and the transition sweeps and hull.
+            assert!(count.crosses >= 1, "{} crosses", count.crosses);
+            if count.crosses >= 3 && count.boxes >= 2 && count.lines >= 3 {
+                swings += 1;
+            }
+        }
+    }
+    assert!(swings > 30, "{swings} swing frames drawn whole");
 }
