@@ -2,5 +2,6 @@
 //!
 //! The tests themselves live in `tests/tests/`.
 
+pub mod counting;
 pub mod fuzzing;
 pub mod strategies;

@@ -2,53 +2,16 @@
 //! frame through `CrowdUpdate` after its first: proven with a counting global allocator over
 //! whole walks across a box and bumps.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use predict_core::config::PredictConfig;
 use predict_core::glam::{Quat, Vec3};
 use predict_core::predict::{ClipTimes, CrowdUpdate, FootIk, FrameInput, LegPose};
 use predict_eval::gait;
 use predict_eval::scenes;
 use predict_eval::sim::Character;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (the tests run side by side on threads of their own).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-fn count() {
-    // `try_with`: a thread being torn down has no counter left; its allocations are not ours.
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-// SAFETY: defers to the system allocator; only counts calls.
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use predict_tests::counting::{CountingAllocator, allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn foot_ik_update_never_allocates() {
@@ -171,7 +134,7 @@ fn a_crowd_frame_allocates_only_the_first_time() {
     assert!(solvers.iter().all(|ik| ik.prediction_queries() > 10));
     assert!(counts[0] > 0, "the first frame makes the hints' room");
     assert_eq!(
-        counts[1..].iter().sum::<usize>(),
+        counts[1..].iter().sum::<u64>(),
         0,
         "a crowd frame allocated after the first: {counts:?}"
     );

@@ -1,50 +1,14 @@
-//! Every input the fuzz targets keep (`fuzz/corpus/<target>/`, the seeds and what the fuzzer
-//! found new coverage with, and `fuzz/regressions/<target>/`, each crash or hang found and then
-//! fixed) fed to the same functions on stable Rust: no panic, and every property of the target
-//! held (`predict_tests::fuzzing`).
-#![allow(unsafe_code)] // the counting allocator: the allocation-free property needs it
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! Every input committed for the fuzz targets (`fuzz/corpus/<target>/`, the seeds, and
+//! `fuzz/regressions/<target>/`, each crash or hang found and then fixed) fed to the same
+//! functions on stable Rust: no panic, and every property of the target held
+//! (`predict_tests::fuzzing`).
 use std::path::{Path, PathBuf};
 
+use predict_tests::counting::{CountingAllocator, allocations};
 use predict_tests::fuzzing::{TARGETS, run};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn allocations() -> u64 {
-    ALLOCATIONS.with(Cell::get)
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-// SAFETY: every call is passed on to the system allocator unchanged; the counter is a
-// thread-local cell that allocates nothing itself.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn inputs(kind: &str, target: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
