@@ -449,10 +449,22 @@ fn solve_frames(u: &mut Unstructured<'_>, allocations: fn() -> u64) -> arbitrary
             })
             .collect();
         let blended = [float(u, 0.3)?, float(u, 0.1)?];
+        // Own speeds (0, negative, huge, NaN among them), now and then one too few or many.
+        let speeds = [float(u, 1.0)?, float(u, 1.3)?, 1.0];
+        let speed_count = if u.ratio(1, 10)? {
+            u.int_in_range(0..=3)?
+        } else {
+            chosen.len()
+        };
         let times_given = if u.ratio(1, 6)? {
             ClipTimes::Blended {
                 current_anim_time: float(u, 0.4)?,
                 up_to_down: &blended,
+            }
+        } else if u.ratio(1, 4)? {
+            ClipTimes::Unsynced {
+                times: &times,
+                speeds: &speeds[..speed_count],
             }
         } else {
             ClipTimes::PerClip(&times)

@@ -38,7 +38,7 @@ pub enum ClipTimes<'a> {
     /// the leader's progress, as Unreal's sync groups and this crate's evaluator play them).
     PerClip(&'a [f32]),
     /// Each clip's own time, seconds, and its own playback speed (1 is its authored pace; 0,
-    /// paused), the clips not kept in step: each plays on at its own speed, as Bevy's
+    /// or under a millionth of it, paused), the clips not kept in step: each plays on at its own speed, as Bevy's
     /// `AnimationPlayer` plays the animations of a graph. A swing's real time to landing is each
     /// clip's remaining swing over its speed, blended by the weights. A clip played backwards is
     /// not predicted: give its speed as 0 (a negative speed is refused).
@@ -1348,7 +1348,9 @@ fn swing_timing(group: &SyncGroup, remaining: &[f32], speeds: Option<&[f32]>) ->
         mixed += w * r;
         let (num, den) = match speeds {
             None => (leader_length, len),
-            Some(s) => (1.0, s[i]),
+            // Slower than a millionth of its pace, a clip is paused: its swing would last past
+            // what f32 holds.
+            Some(s) => (1.0, if s[i] >= 1e-6 { s[i] } else { 0.0 }),
         };
         if w > 0.0 && r > 0.0 && den > 0.0 {
             sum += w * r * num / den;
