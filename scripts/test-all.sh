@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # Every check of the workspace, in the order CI runs them. Installs what it needs on a fresh
-# machine that has only rustup's stable toolchain. Ends with cargo's own test summaries.
+# machine that has only rustup: the toolchain rust-toolchain.toml names, lavapipe, Xvfb. Ends
+# with cargo's own test summaries.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 step() { printf '\n==> %s\n' "$*"; }
 
-step "toolchain components"
+step "toolchain: the one rust-toolchain.toml names, with its components and targets"
+# Explicitly: rustup does not install it on first use where RUSTUP_AUTO_INSTALL=0.
+rustup toolchain install
 rustup component add clippy rustfmt >/dev/null 2>&1 || true
 rustup target add thumbv7em-none-eabihf
+rustc --version
 
 step "system packages: lavapipe (Mesa's software Vulkan) and Xvfb for the viewer"
 need=()

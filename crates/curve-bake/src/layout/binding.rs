@@ -106,7 +106,7 @@ pub fn bind(request: &BindRequest) -> Result<PathBuf, BakeError> {
     }
     let mut doc: Value = match std::fs::read_to_string(&character) {
         Ok(text) => serde_json::from_str(&text).map_err(|e| bad(&character, e.to_string()))?,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Value::Object(Map::new()),
+        Err(e) if is_not_found(&e) => Value::Object(Map::new()),
         Err(e) => return Err(io(&character)(e)),
     };
     let root = doc
@@ -136,4 +136,11 @@ pub fn bind(request: &BindRequest) -> Result<PathBuf, BakeError> {
         io(&character)(e)
     })?;
     Ok(character)
+}
+
+/// Whether `e` says the file does not exist.
+// `core::io::ErrorKind` is newer than this crate's Rust 1.88.
+#[allow(clippy::std_instead_of_core)]
+fn is_not_found(e: &std::io::Error) -> bool {
+    e.kind() == std::io::ErrorKind::NotFound
 }
