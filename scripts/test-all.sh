@@ -43,7 +43,8 @@ step "clippy, warnings denied"
 cargo clippy --workspace --all-targets -- -D warnings
 
 step "docs: every public item documented, no rustdoc warnings"
-RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core -p curve-bake -p predict-bevy --no-deps
+RUSTDOCFLAGS="-D warnings" cargo doc -p predict-core -p curve-bake -p predict-bevy --no-deps \
+  --features predict-bevy/avian,predict-bevy/gizmos
 
 step "core without obvhs (the no_std BVH builder), on the host"
 cargo test -p predict-core --no-default-features --features std

@@ -37,6 +37,8 @@
 //! name (as `curve-bake` finds them) unless [`FootIkCharacter::rig`] gives them.
 #![warn(missing_docs)]
 
+#[cfg(feature = "avian")]
+pub mod avian;
 mod clip_asset;
 #[cfg(feature = "gizmos")]
 pub mod gizmos;
@@ -52,6 +54,8 @@ use bevy_transform::TransformSystems;
 use predict_core::config::PredictConfig;
 use predict_core::glam::Vec3;
 
+#[cfg(feature = "avian")]
+pub use avian::{AvianGround, AvianTerrain};
 pub use clip_asset::{BakedClip, BakedClipError, BakedClipLoader, clip_from_bytes};
 pub use ground::{FootIkGround, GroundTerrain};
 pub use predict_core;
@@ -139,6 +143,22 @@ pub enum FootIkSystems {
     Ground,
 }
 
+/// Every character solved on the ground's meshes, or (feature `avian`) on the physics world
+/// while [`AvianGround`] is a resource.
+fn solve_system() -> bevy_ecs::schedule::ScheduleConfigs<bevy_ecs::system::ScheduleSystem> {
+    #[cfg(feature = "avian")]
+    {
+        use bevy_ecs::schedule::common_conditions::{not, resource_exists};
+        (
+            solve::solve_characters.run_if(not(resource_exists::<AvianGround>)),
+            avian::solve_characters_avian.run_if(resource_exists::<AvianGround>),
+        )
+            .into_configs()
+    }
+    #[cfg(not(feature = "avian"))]
+    solve::solve_characters.into_configs()
+}
+
 /// Predictive foot IK for every [`FootIkCharacter`]; see the crate's documentation. Needs
 /// Bevy's asset, transform and animation plugins (and a time plugin) in the app.
 #[derive(Clone, Copy, Debug, Default)]
@@ -163,7 +183,7 @@ impl Plugin for PredictFootIkPlugin {
                 PostUpdate,
                 (
                     solve::prepare_characters.in_set(FootIkSystems::Prepare),
-                    (solve::solve_characters, solve::pose_joints)
+                    (solve_system(), solve::pose_joints)
                         .chain()
                         .in_set(FootIkSystems::Solve),
                     (ground::inherit_ground, ground::rebuild_ground)

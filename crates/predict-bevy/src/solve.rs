@@ -17,6 +17,7 @@ use predict_core::glam::{Quat, Vec3};
 use predict_core::ik::{TwoBone, solve_two_bone};
 use predict_core::phase::{MAX_FEET, PhaseCurves};
 use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, RootPrediction, SolveError};
+use predict_core::terrain::Terrain;
 
 use crate::ground::GroundTerrain;
 use crate::rig::{FootIkRig, LegChain};
@@ -368,34 +369,75 @@ fn make_solver(
     })
 }
 
-type Joints<'w, 's> =
+pub(crate) type Joints<'w, 's> =
     Query<'w, 's, (&'static Transform, Option<&'static ChildOf>), Without<FootIkSolver>>;
 
-/// Solves every character, in parallel: reads its animation player and animated legs, updates
-/// its solver, and works out its joints' new local transforms.
-#[allow(clippy::needless_pass_by_value, clippy::type_complexity)] // a Bevy system's parameters
+pub(crate) type Characters<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static FootIkCharacter,
+        &'static mut FootIkSolver,
+        &'static Transform,
+        Option<&'static CharacterMotion>,
+    ),
+>;
+
+pub(crate) type Players<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static AnimationPlayer,
+        Option<&'static AnimationGraphHandle>,
+    ),
+>;
+
+/// What every character's solve reads besides its terrain.
+pub(crate) struct Shared<'a, 'w, 's> {
+    pub(crate) time: &'a Time,
+    pub(crate) clips: &'a Assets<BakedClip>,
+    pub(crate) graphs: &'a Assets<AnimationGraph>,
+    pub(crate) players: &'a Players<'w, 's>,
+    pub(crate) joints: &'a Joints<'w, 's>,
+}
+
+/// Solves every character, in parallel, on the meshes of [`GroundTerrain`]: reads its animation
+/// player and animated legs, updates its solver, and works out its joints' new local
+/// transforms.
+#[allow(clippy::needless_pass_by_value)] // a Bevy system's parameters
 pub(crate) fn solve_characters(
     time: Res<Time>,
     clips: Res<Assets<BakedClip>>,
     graphs: Res<Assets<AnimationGraph>>,
     ground: Res<GroundTerrain>,
-    mut characters: Query<(
-        Entity,
-        &FootIkCharacter,
-        &mut FootIkSolver,
-        &Transform,
-        Option<&CharacterMotion>,
-    )>,
-    players: Query<(&AnimationPlayer, Option<&AnimationGraphHandle>)>,
+    mut characters: Characters,
+    players: Players,
     joints: Joints,
 ) {
-    let dt = time.delta_secs();
+    let shared = Shared {
+        time: &time,
+        clips: &clips,
+        graphs: &graphs,
+        players: &players,
+        joints: &joints,
+    };
+    solve_all(&shared, &mut characters, ground.terrain());
+}
+
+/// Every character solved on `terrain` (none yet: each gives its joints back the animation).
+pub(crate) fn solve_all<T: Terrain + Sync + ?Sized>(
+    shared: &Shared<'_, '_, '_>,
+    characters: &mut Characters,
+    terrain: Option<&T>,
+) {
+    let dt = shared.time.delta_secs();
     characters
         .par_iter_mut()
         .for_each(|(entity, character, mut solver, root, motion)| {
             let solver = &mut *solver;
             solver.solved = false;
-            let Some(terrain) = ground.terrain() else {
+            let Some(terrain) = terrain else {
                 solver.restore();
                 return;
             };
@@ -406,7 +448,7 @@ pub(crate) fn solve_characters(
                 motion,
                 dt,
             };
-            solver.solve(&frame, &clips, &graphs, &players, &joints, terrain);
+            solver.solve(&frame, shared, terrain);
         });
 }
 
@@ -431,15 +473,14 @@ impl FootIkSolver {
     }
 
     #[allow(clippy::too_many_lines)] // one frame, step by step
-    fn solve(
-        &mut self,
-        frame: &Frame<'_>,
-        clips: &Assets<BakedClip>,
-        graphs: &Assets<AnimationGraph>,
-        players: &Query<(&AnimationPlayer, Option<&AnimationGraphHandle>)>,
-        joints: &Joints,
-        terrain: &predict_core::terrain::TriangleTerrain,
-    ) {
+    fn solve<T: Terrain + ?Sized>(&mut self, frame: &Frame<'_>, shared: &Shared, terrain: &T) {
+        let Shared {
+            clips,
+            graphs,
+            players,
+            joints,
+            ..
+        } = *shared;
         let Frame {
             entity,
             character,

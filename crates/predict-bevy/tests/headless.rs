@@ -17,6 +17,7 @@ use predict_bevy::predict_core::clip::{Clip, Gait};
 use predict_bevy::predict_core::config::PredictConfig;
 use predict_bevy::predict_core::glam::{Quat, Vec3};
 use predict_bevy::predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose};
+use predict_bevy::predict_core::terrain::HitStatus;
 use predict_bevy::predict_core::terrain::TriangleTerrain;
 use predict_bevy::{BakedClip, CharacterMotion, FootIkCharacter, FootIkSolver, GroundTerrain};
 use predict_eval::metrics::measure;
@@ -31,50 +32,110 @@ use common::{FPS, app, app_with, spawn_biped, spawn_ground};
 struct Recorded {
     frame: Frame,
     velocity: Vec3,
-    clip_time: f32,
+    /// The walk's and the run's times and weights (a weight of 0: not playing).
+    clip_times: [f32; 2],
+    weights: [f32; 2],
+    speeds: [f32; 2],
     dt: f32,
     landings: [Option<Vec3>; 2],
 }
 
-/// Walks (or runs) the biped straight along +Z over `scene` for `seconds`, the root on the
-/// terrain's smoothed profile at the clip's speed, and records every frame.
-/// Also gives the plugin's configuration and foot heights for the character.
-fn walk_over(scene: &Scene, gait: Gait, seconds: f64) -> Walked {
+/// What the character plays.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Schedule {
+    Walk,
+    Run,
+    /// Walk, then cross-fade into the run over 0.4 s from `at` seconds (the run started at the
+    /// walk's phase, as a synced transition would).
+    WalkToRun {
+        at: f32,
+    },
+}
+
+impl Schedule {
+    /// The run's weight at `t`.
+    fn run_weight(self, t: f32) -> f32 {
+        match self {
+            Self::Walk => 0.0,
+            Self::Run => 1.0,
+            Self::WalkToRun { at } => ((t - at) / 0.4).clamp(0.0, 1.0),
+        }
+    }
+}
+
+/// What the feet stand on: the ground's mesh, or (feature `avian`) the same triangles as an
+/// avian3d static trimesh collider, queried through `AvianGround`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ground {
+    Mesh,
+    Avian,
+}
+
+/// Walks (or runs, or walks then runs) the biped straight along +Z over `scene` for
+/// `seconds`, the root on the terrain's smoothed profile at the blend's speed, and records
+/// every frame. Also gives the plugin's configuration and foot heights for the character.
+fn walk_over(scene: &Scene, schedule: Schedule, ground: Ground, seconds: f64) -> Walked {
     let c = Character::generated();
     let terrain = scene.terrain().unwrap();
-    let clip = if gait == Gait::Run { &c.run } else { &c.walk };
-    let speed = clip.root_velocity.z;
+    let (walk_speed, run_speed) = (c.walk.root_velocity.z, c.run.root_velocity.z);
     let profile = RootProfile::new(&terrain, -1.0, 14.0);
     let mut app = app();
-    spawn_ground(&mut app, scene);
+    match ground {
+        Ground::Mesh => spawn_ground(&mut app, scene),
+        Ground::Avian => common::spawn_avian_ground(&mut app, scene),
+    }
     let biped = spawn_biped(&mut app, &c);
-    let node = if gait == Gait::Run {
-        biped.run
-    } else {
-        biped.walk
-    };
-    app.world_mut()
-        .get_mut::<AnimationPlayer>(biped.character)
-        .unwrap()
-        .play(node)
-        .repeat();
-    // The root moves as a character controller would, before the plugin reads it.
+    let (walk, run) = (biped.walk, biped.run);
+    {
+        let mut player = app
+            .world_mut()
+            .get_mut::<AnimationPlayer>(biped.character)
+            .unwrap();
+        let first = if schedule == Schedule::Run { run } else { walk };
+        player.play(first).repeat();
+    }
+    // The root moves as a character controller would, before the plugin reads it; the
+    // schedule's weights go to the player.
     let character = biped.character;
+    let (walk_length, run_length) = (c.walk.length(), c.run.length());
     app.add_systems(
         Update,
-        move |time: Res<Time>, mut q: Query<(&mut Transform, &mut CharacterMotion)>| {
-            let (mut t, mut motion) = q.get_mut(character).unwrap();
-            let z = speed * time.elapsed_secs();
-            let (y, slope) = profile.at(z);
-            t.translation = Vec3::new(0.0, y, z);
+        move |time: Res<Time>,
+              mut z: Local<f32>,
+              mut q: Query<(&mut Transform, &mut CharacterMotion, &mut AnimationPlayer)>| {
+            let (mut t, mut motion, mut player) = q.get_mut(character).unwrap();
+            let w = schedule.run_weight(time.elapsed_secs());
+            if w > 0.0 && !player.is_playing_animation(run) {
+                let phase = player.animation(walk).map_or(0.0, |a| a.seek_time()) / walk_length;
+                player
+                    .play(run)
+                    .repeat()
+                    .seek_to(phase.fract() * run_length);
+            }
+            // In step: both cycles last the blend's length (each clip's speed its own length
+            // over it), as a synced blend plays them.
+            let cycle = walk_length * (1.0 - w) + run_length * w;
+            if let Some(a) = player.animation_mut(walk) {
+                a.set_weight(1.0 - w).set_speed(walk_length / cycle);
+            }
+            if let Some(a) = player.animation_mut(run) {
+                a.set_weight(w).set_speed(run_length / cycle);
+            }
+            let speed = walk_speed * (1.0 - w) + run_speed * w;
+            *z += speed * time.delta_secs();
+            let (y, slope) = profile.at(*z);
+            t.translation = Vec3::new(0.0, y, *z);
             motion.velocity = Vec3::new(0.0, slope * speed, speed);
         },
     );
+    // As `App::run` does before the first update (avian's plugins finish their set-up there).
+    app.finish();
+    app.cleanup();
     let ankle = |side: usize| biped.joints[1 + 4 * side + 2];
     let mut recorded = Vec::new();
     let mut sized = None;
     // Off the terrain's far end (z = 14) no later than that.
-    let seconds = seconds.min(f64::from(13.0 / speed));
+    let seconds = seconds.min(f64::from(13.0 / walk_speed.max(run_speed)));
     let frames = (seconds * FPS) as usize;
     for _ in 0..frames {
         app.update();
@@ -125,18 +186,28 @@ fn walk_over(scene: &Scene, gait: Gait, seconds: f64) -> Walked {
             };
         }
         let player = world.get::<AnimationPlayer>(character).unwrap();
+        let playing = |n| {
+            player
+                .animation(n)
+                .map_or((0.0, 0.0, 0.0), |a| (a.seek_time(), a.weight(), a.speed()))
+        };
+        let (walking, running) = (playing(walk), playing(run));
         recorded.push(Recorded {
             frame,
             velocity: world.get::<CharacterMotion>(character).unwrap().velocity,
-            clip_time: player.animation(node).unwrap().seek_time(),
+            clip_times: [walking.0, running.0],
+            weights: [walking.1, running.1],
+            speeds: [walking.2, running.2],
             dt: world.resource::<Time>().delta_secs(),
             landings,
         });
     }
-    assert!(
-        app.world().resource::<GroundTerrain>().builds() >= 1,
-        "the ground was never built"
-    );
+    if ground == Ground::Mesh {
+        assert!(
+            app.world().resource::<GroundTerrain>().builds() >= 1,
+            "the ground was never built"
+        );
+    }
     let (config, heights) = sized.expect("a frame solved");
     Walked {
         recorded,
@@ -153,35 +224,57 @@ struct Walked {
     heights: [f32; 2],
 }
 
-/// predict-core fed the recorded frames again, with each leg read from the clip's curves at
-/// the recorded time (as predict-eval's simulation reads them): its landing plans.
-fn reference_landings(walked: &Walked, clip: &Clip) -> Vec<[Option<Vec3>; 2]> {
+/// predict-core fed the recorded frames again, with each leg read from the clips' curves at
+/// the recorded times and blended by the recorded weights (as predict-eval's simulation reads
+/// them; the biped's joints only translate, so Bevy's blend of their local translations is
+/// this blend of root-space positions): its landing plans.
+fn reference_landings(walked: &Walked) -> Vec<[Option<Vec3>; 2]> {
+    let c = Character::generated();
     let mut ik = FootIk::new(2)
         .unwrap()
         .with_foot_heights(&walked.heights)
         .unwrap();
+    let clips = [&c.walk, &c.run];
     walked
         .recorded
         .iter()
         .map(|r| {
-            let legs = [0, 1].map(|s| LegPose {
-                ankle: clip.ankle_root_space(s, r.clip_time),
-                toe: clip.toe_root_space(s, r.clip_time),
+            // The clips playing this frame, as the plugin hands them over.
+            let playing: Vec<usize> = (0..2).filter(|&k| r.weights[k] > 0.0).collect();
+            let total: f32 = playing.iter().map(|&k| r.weights[k]).sum();
+            let legs = [0, 1].map(|s| {
+                let (mut ankle, mut toe) = (Vec3::ZERO, Vec3::ZERO);
+                for &k in &playing {
+                    let w = r.weights[k] / total;
+                    ankle += w * clips[k].ankle_root_space(s, r.clip_times[k]);
+                    toe += w * clips[k].toe_root_space(s, r.clip_times[k]);
+                }
+                LegPose { ankle, toe }
             });
+            let input_clips: Vec<&Clip> = playing.iter().map(|&k| clips[k]).collect();
+            let weights: Vec<f32> = playing.iter().map(|&k| r.weights[k]).collect();
+            let times: Vec<f32> = playing.iter().map(|&k| r.clip_times[k]).collect();
+            let speeds: Vec<f32> = playing.iter().map(|&k| r.speeds[k]).collect();
+            let run_weight = playing
+                .iter()
+                .filter(|&&k| clips[k].gait == Gait::Run)
+                .map(|&k| r.weights[k])
+                .sum::<f32>()
+                / total;
             let input = FrameInput {
                 dt: r.dt,
                 root_position: r.frame.root,
                 root_rotation: Quat::IDENTITY,
                 root_velocity: r.velocity,
                 yaw_rate: 0.0,
-                clips: &[clip],
-                weights: &[1.0],
+                clips: &input_clips,
+                weights: &weights,
                 times: ClipTimes::Unsynced {
-                    times: &[r.clip_time],
-                    speeds: &[1.0],
+                    times: &times,
+                    speeds: &speeds,
                 },
                 legs: &legs,
-                run_weight: if clip.gait == Gait::Run { 1.0 } else { 0.0 },
+                run_weight,
                 moving: true,
                 root_prediction: Default::default(),
             };
@@ -198,19 +291,27 @@ fn reference_landings(walked: &Walked, clip: &Clip) -> Vec<[Option<Vec3>; 2]> {
         .collect()
 }
 
-fn check(scene: &Scene, gait: Gait) {
-    let c = Character::generated();
-    let walked = walk_over(scene, gait, 6.0);
+/// The quality goals on the recorded run: no swing collision, at most 5 mm penetration.
+fn check_quality(name: &str, walked: &Walked) {
+    check_quality_outside(name, walked, None);
+}
+
+/// [`check_quality`] on the frames outside `skip` (seconds), when given.
+fn check_quality_outside(name: &str, walked: &Walked, skip: Option<(f32, f32)>) {
     let recorded = &walked.recorded;
     assert!(recorded.len() > 200, "{} frames solved", recorded.len());
+    let kept = |t: f32| skip.is_none_or(|(a, b)| t < a || t >= b);
     let run = Run {
         fps: FPS as u32,
-        frames: recorded.iter().map(|r| r.frame).collect(),
+        frames: recorded
+            .iter()
+            .filter(|r| kept(r.frame.time))
+            .map(|r| r.frame)
+            .collect(),
         prediction_queries: 0,
         reactive_traces: 0,
     };
     let m = measure(&run, &walked.terrain, &walked.config);
-    let name = format!("{} {:?}", scene.name, gait);
     println!(
         "{name}: penetration max {:.1} mm, swing collisions {}, landing p95 {:?} cm",
         m.penetration_max_mm, m.swing_collision_frames, m.landing_error_cm_p95
@@ -221,38 +322,121 @@ fn check(scene: &Scene, gait: Gait) {
         "{name}: {}",
         m.penetration_max_mm
     );
-    let clip = if gait == Gait::Run { &c.run } else { &c.walk };
-    let reference = reference_landings(&walked, clip);
+}
+
+/// Every swing frame's landing in `got` within `tolerance` metres of `want`'s; returns how
+/// many were compared and the largest difference.
+fn compare_landings(
+    name: &str,
+    got: &[&Recorded],
+    want: &[[Option<Vec3>; 2]],
+    tolerance: f32,
+) -> (usize, f32) {
     let mut compared = 0;
-    for (r, want) in recorded.iter().zip(&reference) {
+    let mut worst = 0.0_f32;
+    for (r, want) in got.iter().zip(want) {
         for f in 0..2 {
+            assert_eq!(
+                r.landings[f].is_some(),
+                want[f].is_some(),
+                "{name} foot {f} at {:.3} s: a swing in one run only",
+                r.frame.time
+            );
             if let (Some(got), Some(want)) = (r.landings[f], want[f]) {
+                let d = got.distance(want);
                 assert!(
-                    got.distance(want) < 0.01,
-                    "{name} foot {f} at {:.3} s: landing {got} from the skeleton, {want} from \
-                     the curves",
+                    d < tolerance,
+                    "{name} foot {f} at {:.3} s: landing {got}, against {want}",
                     r.frame.time
                 );
+                worst = worst.max(d);
                 compared += 1;
             }
         }
     }
     assert!(compared > 100, "{name}: {compared} swing frames compared");
+    (compared, worst)
+}
+
+fn check(scene: &Scene, schedule: Schedule) {
+    let walked = walk_over(scene, schedule, Ground::Mesh, 6.0);
+    let name = format!("{} {schedule:?}", scene.name);
+    match schedule {
+        // The swings the cross-fade overtakes keep the landing planned at their lift-off, which
+        // the run's shorter swing no longer reaches (on these stairs: 172 mm, 14 swing-collision
+        // frames between 2.0 and 2.6 s; predict-eval's `stairs_up_15cm_walk_to_run` shows the
+        // same, BENCHMARKS.md): the goals hold on the walk before and the run after them.
+        Schedule::WalkToRun { at } => check_quality_outside(&name, &walked, Some((at, at + 1.2))),
+        _ => check_quality(&name, &walked),
+    }
+    let reference = reference_landings(&walked);
+    let got: Vec<&Recorded> = walked.recorded.iter().collect();
+    let (n, worst) = compare_landings(&name, &got, &reference, 0.01);
+    println!(
+        "{name}: {n} swing frames, landings within {:.4} mm of the curves'",
+        worst * 1e3
+    );
 }
 
 #[test]
 fn walks_over_stairs_driven_by_bevys_animation_player() {
-    check(&scenes::stairs(15, true), Gait::Walk);
+    check(&scenes::stairs(15, true), Schedule::Walk);
 }
 
 #[test]
 fn runs_over_stairs_driven_by_bevys_animation_player() {
-    check(&scenes::stairs(15, true), Gait::Run);
+    check(&scenes::stairs(15, true), Schedule::Run);
 }
 
 #[test]
 fn walks_over_bumps_driven_by_bevys_animation_player() {
-    check(&scenes::bumps(5, 0.6, 1), Gait::Walk);
+    check(&scenes::bumps(5, 0.6, 1), Schedule::Walk);
+}
+
+/// Walk, then run, in one run: the player's two animations cross-fade at 2 s, each at its own
+/// time and weight, over the stairs.
+#[test]
+fn walks_then_runs_over_stairs_in_one_run() {
+    check(&scenes::stairs(15, true), Schedule::WalkToRun { at: 2.0 });
+}
+
+/// The same triangles as an avian3d static trimesh collider, queried through `AvianGround`:
+/// the same quality, and every landing within 1 mm of the mesh ground's.
+#[test]
+fn avian_ground_gives_the_mesh_grounds_landings() {
+    for (scene, schedule) in [
+        (scenes::stairs(15, true), Schedule::Walk),
+        (scenes::bumps(5, 0.6, 1), Schedule::WalkToRun { at: 2.0 }),
+    ] {
+        let name = format!("{} {schedule:?} on avian", scene.name);
+        let mesh = walk_over(&scene, schedule, Ground::Mesh, 5.0);
+        let avian = walk_over(&scene, schedule, Ground::Avian, 5.0);
+        let skip = match schedule {
+            Schedule::WalkToRun { at } => Some((at, at + 1.2)),
+            _ => None,
+        };
+        check_quality_outside(&name, &avian, skip);
+        // The physics world answers from the first frame, the mesh ground from the second
+        // (it is built after the first frame's propagation): the frames both solved, by time.
+        let first = mesh.recorded[0].frame.time;
+        let avian_frames: Vec<&Recorded> = avian
+            .recorded
+            .iter()
+            .filter(|r| r.frame.time >= first - 1e-6)
+            .collect();
+        for (a, m) in avian_frames.iter().zip(&mesh.recorded) {
+            assert!(
+                (a.frame.time - m.frame.time).abs() < 1e-6,
+                "{name}: frames out of step"
+            );
+        }
+        let want: Vec<[Option<Vec3>; 2]> = mesh.recorded.iter().map(|r| r.landings).collect();
+        let (n, worst) = compare_landings(&name, &avian_frames, &want, 1e-3);
+        println!(
+            "{name}: {n} swing frames, landings within {:.4} mm of the mesh ground's",
+            worst * 1e3
+        );
+    }
 }
 
 /// With no baked clip playing (an idle that was not baked, or nothing at all), the character
@@ -426,4 +610,105 @@ fn a_swing_draws_every_prediction_step() {
         }
     }
     assert!(swings > 30, "{swings} swing frames drawn whole");
+}
+
+/// `AvianTerrain` answers box sweeps and rays as predict-core's `TriangleTerrain` does on the
+/// same triangles: the same hits, times of impact within 0.1 mm, the same statuses (a start
+/// inside, a back face) and the same refusals of bad queries.
+#[test]
+fn avian_terrain_answers_as_the_triangle_terrain() {
+    use bevy_ecs::system::SystemState;
+    use predict_bevy::AvianTerrain;
+    use predict_bevy::avian::AvianColliders;
+    use predict_bevy::avian::avian3d::prelude::{SpatialQuery, SpatialQueryFilter};
+    use predict_bevy::predict_core::terrain::{BoxSweep, Ray, Terrain, TerrainError};
+
+    let scene = scenes::stairs(15, true);
+    let mesh = scene.terrain().unwrap();
+    let mut app = app();
+    common::spawn_avian_ground(&mut app, &scene);
+    app.finish();
+    app.cleanup();
+    for _ in 0..3 {
+        app.update();
+    }
+    let mut state = SystemState::<(SpatialQuery, AvianColliders)>::new(app.world_mut());
+    let (query, colliders) = state.get(app.world()).unwrap();
+    let filter = SpatialQueryFilter::default();
+    let avian = AvianTerrain::new(&query, &colliders, &filter);
+
+    let (mut hits, mut inside, mut back) = (0, 0, 0);
+    for i in 0..40 {
+        for j in 0..5 {
+            // Off the edges between treads and risers, where either triangle may be named.
+            let z = 0.513 + 0.11 * i as f32;
+            let x = -0.4 + 0.2 * j as f32;
+            for (height, yaw) in [(0.6, 0.0), (0.05, 0.4), (0.0, -0.3)] {
+                // From above the stairs, and from low enough to start inside a step.
+                for y in [1.5, 0.1] {
+                    let sweep = BoxSweep::vertical(
+                        Vec3::new(x, y, z),
+                        Vec3::new(0.05, height * 0.5, 0.12),
+                        yaw,
+                        2.0,
+                    );
+                    let want = mesh.sweep_box(&sweep).unwrap();
+                    let got = avian.sweep_box(&sweep).unwrap();
+                    let at = format!("box at ({x}, {y}, {z}) height {height} yaw {yaw}");
+                    assert_eq!(
+                        got.is_some(),
+                        want.is_some(),
+                        "{at}: {got:?} against {want:?}"
+                    );
+                    if let (Some(g), Some(w)) = (got, want) {
+                        assert!(
+                            (g.time_of_impact - w.time_of_impact).abs() < 1e-4,
+                            "{at}: {g:?} against {w:?}"
+                        );
+                        assert_eq!(g.status, w.status, "{at}: {g:?} against {w:?}");
+                        hits += 1;
+                        inside += usize::from(w.status == HitStatus::StartInside);
+                    }
+                }
+            }
+            // Rays down from above, and up from under the treads (back faces).
+            for ray in [
+                Ray::new(Vec3::new(x, 1.5, z), Vec3::NEG_Y, 3.0),
+                Ray::new(Vec3::new(x, -0.5, z), Vec3::Y, 3.0),
+            ] {
+                let want = mesh.cast_ray(&ray).unwrap();
+                let got = avian.cast_ray(&ray).unwrap();
+                assert_eq!(
+                    got.is_some(),
+                    want.is_some(),
+                    "{ray:?}: {got:?} against {want:?}"
+                );
+                if let (Some(g), Some(w)) = (got, want) {
+                    assert!(
+                        (g.distance - w.distance).abs() < 1e-4,
+                        "{ray:?}: {g:?} against {w:?}"
+                    );
+                    assert_eq!(g.back_face, w.back_face, "{ray:?}: {g:?} against {w:?}");
+                    assert!(
+                        g.normal.dot(w.normal) > 0.999,
+                        "{ray:?}: {g:?} against {w:?}"
+                    );
+                    back += usize::from(w.back_face);
+                }
+            }
+        }
+    }
+    println!("{hits} sweeps hit ({inside} starting inside), {back} rays met a back face");
+    assert!(
+        hits > 400 && inside > 20 && back > 20,
+        "{hits} {inside} {back}"
+    );
+    let bad = BoxSweep::vertical(Vec3::new(0.0, f32::NAN, 0.0), Vec3::splat(0.1), 0.0, 1.0);
+    assert_eq!(avian.sweep_box(&bad), mesh.sweep_box(&bad));
+    assert!(matches!(
+        avian.sweep_box(&bad),
+        Err(TerrainError::NonFiniteQuery("center"))
+    ));
+    let zero = Ray::new(Vec3::ZERO, Vec3::ZERO, 1.0);
+    assert_eq!(avian.cast_ray(&zero), Err(TerrainError::ZeroDirection));
 }

@@ -173,3 +173,17 @@ pub fn spawn_biped(app: &mut App, c: &Character) -> Biped {
         run,
     }
 }
+
+/// The scene's triangles as an avian3d static trimesh collider, the physics plugins, and the
+/// plugin told to stand the feet on the physics world (`AvianGround`, every collider).
+pub fn spawn_avian_ground(app: &mut App, scene: &Scene) {
+    use predict_bevy::AvianGround;
+    use predict_bevy::avian::avian3d::prelude::{Collider, PhysicsPlugins, RigidBody};
+    app.add_plugins(PhysicsPlugins::default())
+        .insert_resource(AvianGround::default());
+    app.world_mut().spawn((
+        RigidBody::Static,
+        Collider::trimesh(scene.vertices.clone(), scene.triangles.clone()),
+        Transform::IDENTITY,
+    ));
+}

@@ -61,8 +61,12 @@ impl BoxSweep {
         }
     }
 
-    /// Checks every field and returns the unit direction.
-    pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
+    /// Checks every field as a [`Terrain`](super::Terrain) must before answering, and returns
+    /// the unit direction: what a terrain of the game's own calls first.
+    ///
+    /// # Errors
+    /// [`TerrainError`] naming a non-finite or negative field, or a zero direction.
+    pub fn validated(&self) -> Result<Vec3, TerrainError> {
         finite3(self.center, "center")?;
         size3(self.half_extents, "half_extents")?;
         if !self.rotation.is_finite() {
@@ -105,7 +109,12 @@ impl Ray {
         }
     }
 
-    pub(crate) fn validated(&self) -> Result<Vec3, TerrainError> {
+    /// Checks every field as a [`Terrain`](super::Terrain) must before answering, and returns
+    /// the unit direction.
+    ///
+    /// # Errors
+    /// [`TerrainError`] naming a non-finite or negative field, or a zero direction.
+    pub fn validated(&self) -> Result<Vec3, TerrainError> {
         finite3(self.origin, "origin")?;
         distance(self.max_distance, "max_distance")?;
         unit(self.direction)
@@ -151,7 +160,13 @@ impl ProfileQuery {
         )
     }
 
-    pub(crate) fn validate(&self, capacity: usize) -> Result<(), TerrainError> {
+    /// Checks every field as a [`Terrain`](super::Terrain) must before answering into an
+    /// output of `capacity` hits.
+    ///
+    /// # Errors
+    /// [`TerrainError`] naming a non-finite or negative field, or more boxes than `capacity`
+    /// (or [`MAX_PROFILE_SAMPLES`]).
+    pub fn validate(&self, capacity: usize) -> Result<(), TerrainError> {
         finite3(self.start, "start")?;
         finite3(self.end, "end")?;
         size3(self.half_extents, "half_extents")?;
