@@ -525,3 +525,130 @@ fn an_unsynced_clip_at_its_own_speed_lands_when_predicted() {
         "{lifts} lift-offs, {arrivals} arrivals"
     );
 }
+
+/// A walk cross-fading into a run (and a stand into a walk) changes the blend under swings in
+/// flight: each is planned again from where the foot is shown. The foot never drops by a jump
+/// (it eases down to a lower plan; it rises at once only where the new plan must clear ground
+/// the last did not see), the pelvis does not jump, and up the 15 cm stairs the switch lands
+/// every foot clear of the steps at 30 and 60 Hz, as a steady walk does.
+#[test]
+fn a_blend_changing_mid_swing_is_planned_again_without_a_jump() {
+    use predict_eval::metrics::measure;
+    use predict_eval::sim::{Driver, Walker};
+
+    let c = Character::generated();
+    let config = c.config();
+    for (scene, schedule) in [
+        (scenes::stairs(15, true), Schedule::WalkToRun { at: 2.0 }),
+        (
+            scenes::flat(),
+            Schedule::IdleWalkIdle {
+                start: 1.0,
+                stop: 5.0,
+            },
+        ),
+    ] {
+        let terrain = scene.terrain().unwrap();
+        let fps = 60;
+        let dt = 1.0 / fps as f32;
+        let mut walker = Walker::for_character(&terrain, Mode::Predictive, -1.0, 30.0, &c);
+        let mut replans = [0u32; 2];
+        let mut last: Option<([f32; 2], f32)> = None;
+        let mut replanned_frames = 0;
+        // The largest frame-to-frame change of a swinging foot's offset from the animation,
+        // and of the pelvis, on frames with and without a re-plan.
+        let (mut steady, mut steady_pelvis) = (0.0_f32, 0.0_f32);
+        let (mut worst_drop, mut worst_rise, mut worst_pelvis) = (0.0_f32, 0.0_f32, 0.0_f32);
+        for k in 0..(schedule.duration() * fps as f32) as usize {
+            let t = k as f32 * dt;
+            let (move_weight, run_weight) = schedule.weights(t);
+            let driver = Driver::Gait {
+                character: &c,
+                move_weight,
+                run_weight,
+                heading: schedule.heading(t),
+                ahead: None,
+            };
+            let frame = walker.step(&terrain, driver, &config, dt).unwrap();
+            let ik = walker.ik();
+            let out = ik.output();
+            let offsets = [0, 1].map(|f| out.predictive.feet()[f].offset_world.y);
+            // World height (the root rises on the stairs).
+            let pelvis = frame.pelvis;
+            let now = [0, 1].map(|f| ik.debug()[f].replans);
+            if let Some((before, pelvis_before)) = last {
+                let dp = (pelvis - pelvis_before).abs();
+                for f in 0..2 {
+                    if !out.in_swing[f] {
+                        continue;
+                    }
+                    let d = offsets[f] - before[f];
+                    if now[f] > replans[f] {
+                        replanned_frames += 1;
+                        worst_drop = worst_drop.max(-d);
+                        worst_rise = worst_rise.max(d);
+                    } else {
+                        steady = steady.max(d.abs());
+                    }
+                }
+                if (0..2).any(|f| now[f] > replans[f]) {
+                    worst_pelvis = worst_pelvis.max(dp);
+                } else {
+                    steady_pelvis = steady_pelvis.max(dp);
+                }
+            }
+            replans = now;
+            last = Some((offsets, pelvis));
+        }
+        println!(
+            "{}: {replanned_frames} re-plans; a foot dropped at most {:.1} mm on one and rose \
+             {:.1} mm (steady frames move it up to {:.1} mm), the pelvis {:.1} mm (steady: \
+             {:.1} mm)",
+            scene.name,
+            worst_drop * 1e3,
+            worst_rise * 1e3,
+            steady * 1e3,
+            worst_pelvis * 1e3,
+            steady_pelvis * 1e3
+        );
+        // A re-plan never drops a foot (it eases down); it lifts one at once where the new plan
+        // must clear ground the last did not see.
+        assert!(
+            worst_drop < 0.02,
+            "{}: a re-plan dropped a foot",
+            scene.name
+        );
+        assert!(
+            worst_pelvis < 0.005,
+            "{}: a re-plan moved the pelvis",
+            scene.name
+        );
+        assert!(
+            replanned_frames >= 2,
+            "{}: {replanned_frames} re-plans",
+            scene.name
+        );
+    }
+    // Up the stairs, the switch collides nowhere.
+    let stairs = scenes::stairs(15, true).terrain().unwrap();
+    let switch = Schedule::WalkToRun { at: 2.0 };
+    for fps in [30, 60] {
+        let run = simulate(
+            &stairs,
+            &c,
+            switch,
+            Mode::Predictive,
+            fps,
+            switch.duration(),
+            &config,
+        )
+        .unwrap();
+        let m = measure(&run, &stairs, &config);
+        assert_eq!(m.swing_collision_frames, 0, "{fps} Hz");
+        assert!(
+            m.penetration_max_mm <= 5.0,
+            "{fps} Hz: {}",
+            m.penetration_max_mm
+        );
+    }
+}

@@ -39,7 +39,9 @@ pub struct PredictConfig {
     /// Offset of the high start point used when a sweep starts inside geometry, metres, world
     /// space. Default `(0, 2, 0)`.
     pub enable_trace_height: Vec3,
-    /// Walk↔run transition time, seconds. Default 0.3.
+    /// Walk↔run transition time, seconds: how long reactive foot IK takes over at a gait
+    /// switch that a swing in flight could not be planned again for (too near its landing; a
+    /// swing with time left is re-planned instead, SPEC §5's jump avoided). Default 0.3.
     pub max_trans_time: f32,
     /// Pelvis offset scale at a full `vertical_trace_height` difference when running. Default 0.6.
     pub min_pelvis_scale: f32,

@@ -242,6 +242,8 @@ pub struct FootDebug {
     pub predicted_duration: f32,
     /// Lift-offs seen so far.
     pub lifts: u32,
+    /// Swings planned again mid-air so far (the blend changed under them).
+    pub replans: u32,
 }
 
 /// One frame's result.
@@ -287,8 +289,18 @@ struct FootState {
     ground_normal: Vec3,
     /// Ground (sole) height under the planted foot, world space.
     ground: f32,
-    /// Real seconds to landing at lift-off.
+    /// Real seconds to landing at lift-off (or at the last re-plan).
     lift_remaining: f32,
+    /// Real seconds since lift-off (or the last re-plan).
+    swing_clock: f32,
+    /// The blend's run weight when the swing was planned.
+    plan_run_weight: f32,
+    /// After a re-plan: where the last plan put the ankle beyond the new one (never below it),
+    /// and its tilt relative to the new one's, eased out over the next `REPLAN_EASE` seconds
+    /// (`replan_left` of them left).
+    replan_offset: Vec3,
+    replan_tilt: Quat,
+    replan_left: f32,
     reject_alpha: f32,
     progress: f32,
     in_swing: bool,
@@ -301,6 +313,11 @@ impl Default for FootState {
         Self {
             in_swing: false,
             lift_remaining: 0.0,
+            swing_clock: 0.0,
+            plan_run_weight: 0.0,
+            replan_offset: Vec3::ZERO,
+            replan_tilt: Quat::IDENTITY,
+            replan_left: 0.0,
             ground: 0.0,
             ground_normal: Vec3::Y,
             tilt: Quat::IDENTITY,
@@ -331,6 +348,19 @@ const MAX_TILT: f32 = 0.6;
 
 /// Clearance kept above the filtered path in the middle of a swing, metres.
 const SWING_CLEARANCE: f32 = 0.02;
+
+/// A swing is planned again when the blend's time to landing strays from the plan's by more
+/// than this share of the planned swing (a clip's speed, a gait or an idle weight changed)...
+const REPLAN_DRIFT: f32 = 0.15;
+/// ...and by at least this many seconds (a blend that only rounds differently stays planned)...
+const REPLAN_DRIFT_MIN: f32 = 0.02;
+/// ...or when the run weight moved this far from the plan's (the same timing, another stride).
+const REPLAN_RUN_WEIGHT: f32 = 0.25;
+/// No re-plan with less than this many seconds of the swing left: too late to reach a new
+/// landing smoothly.
+const REPLAN_MIN_LEFT: f32 = 0.06;
+/// Seconds over which a re-planned swing eases from the last plan's pose to its own.
+const REPLAN_EASE: f32 = 0.1;
 
 /// Predictive foot IK for one character, blended with the reactive baseline (SPEC §4, §5).
 ///
@@ -786,8 +816,50 @@ impl FootIk {
                 let config = &self.foot_config(f, config);
                 let remaining = group.per_clip(remaining);
                 self.lift(
-                    f, input, &group, &times, &remaining, speeds, &raw, terrain, config,
+                    f, input, &group, &times, &remaining, speeds, &raw, terrain, config, None,
                 );
+            } else if swinging && was {
+                let foot = &mut self.feet[f];
+                foot.swing_clock += input.dt;
+                foot.replan_left = (foot.replan_left - input.dt).max(0.0);
+                if let Some(plan) = &self.plans[f]
+                    && needs_replan(foot, r_leader, input.run_weight)
+                {
+                    // From where the foot is shown: the ground and tilt the plan has eased to,
+                    // and the pose it gives this frame (eased out into the new plan's).
+                    let u = foot.progress;
+                    let from = SwingStart {
+                        sole: plan.start_sole + (plan.end_sole - plan.start_sole) * smootherstep(u),
+                        tilt: plan.tilt_at(u),
+                    };
+                    let fh = self.foot_height(f, config);
+                    let toe = root + rot * input.legs[f].toe;
+                    let shown = plan.pose_at(raw[f], toe, root.y, u, fh);
+                    let config = &self.foot_config(f, config);
+                    let remaining = group.per_clip(remaining);
+                    self.lift(
+                        f,
+                        input,
+                        &group,
+                        &times,
+                        &remaining,
+                        speeds,
+                        &raw,
+                        terrain,
+                        config,
+                        Some(from),
+                    );
+                    let foot = &mut self.feet[f];
+                    if let Some(plan) = &self.plans[f] {
+                        let (ankle, tilt) = plan.pose_at(raw[f], toe, root.y, 0.0, fh);
+                        // Down eased (the new plan's ground is safe to come down to), up at once
+                        // (the new plan lifts the foot over ground the last did not see).
+                        let d = shown.0 - ankle;
+                        foot.replan_offset = Vec3::new(d.x, d.y.max(0.0), d.z);
+                        foot.replan_tilt = shown.1 * tilt.inverse();
+                        foot.replan_left = REPLAN_EASE;
+                    }
+                }
             } else if !swinging && was {
                 let config = &self.foot_config(f, config);
                 self.land(f, input, &raw, terrain, config);
@@ -822,7 +894,17 @@ impl FootIk {
             let (ankle, tilt) = match plan {
                 Some(plan) => {
                     let toe = root + rot * input.legs[f].toe;
-                    plan.pose_at(raw[f], toe, root.y, foot.progress, fh)
+                    let (ankle, tilt) = plan.pose_at(raw[f], toe, root.y, foot.progress, fh);
+                    if foot.replan_left > 0.0 {
+                        // Still easing out of the last plan's pose.
+                        let w = smootherstep(foot.replan_left / REPLAN_EASE);
+                        (
+                            ankle + foot.replan_offset * w,
+                            Quat::IDENTITY.slerp(foot.replan_tilt, w) * tilt,
+                        )
+                    } else {
+                        (ankle, tilt)
+                    }
                 }
                 _ => (
                     raw[f]
@@ -858,8 +940,18 @@ impl FootIk {
             ),
             f32::from(input.moving),
         );
+        // A walk↔run switch hands over to reactive IK for `max_trans_time` where a swing's
+        // prediction could not follow it: a swing planned under the other gait, too late in
+        // its swing to be planned again (the others were, above).
         let running = input.run_weight >= 0.5;
-        if self.was_running.is_some_and(|w| w != running) {
+        if self.was_running.is_some_and(|w| w != running)
+            && (0..n).any(|f| {
+                let foot = &self.feet[f];
+                foot.in_swing
+                    && self.plans[f].is_some()
+                    && (input.run_weight - foot.plan_run_weight).abs() > REPLAN_RUN_WEIGHT
+            })
+        {
             self.transition_timer = config.max_trans_time;
         }
         self.was_running = Some(running);
@@ -1154,6 +1246,7 @@ impl FootIk {
         raw: &[Vec3; MAX_FEET],
         terrain: &T,
         config: &PredictConfig,
+        from: Option<SwingStart>,
     ) {
         let r = swing_timing(group, remaining, speeds).0;
         // Step 1: the raw landing, from each clip's own curves at its own landing time.
@@ -1195,10 +1288,19 @@ impl FootIk {
         let toe_w = root_at + rot_at * toe_rs;
         let yaw = foot_yaw(ankle_w, toe_w, 0.0);
 
-        let foot_ground = self.feet[f].ground;
-        let start_normal = self.feet[f].ground_normal;
+        let (foot_ground, start_tilt) = match from {
+            Some(from) => (from.sole, from.tilt),
+            None => (
+                self.feet[f].ground,
+                ground_tilt(self.feet[f].ground_normal, MAX_TILT),
+            ),
+        };
         let debug = &mut self.debug[f];
-        debug.lifts += 1;
+        if from.is_some() {
+            debug.replans += 1;
+        } else {
+            debug.lifts += 1;
+        }
         debug.raw_landing = Some(ankle_w);
         debug.predicted_duration = r;
         debug.landing = LandingTrace::default();
@@ -1246,15 +1348,19 @@ impl FootIk {
                     + (end_tilt * Vec3::Y - Vec3::Y) * config.foot_height_modify,
                 duration: r,
                 hull: debug.profile.hull,
-                start_tilt: ground_tilt(start_normal, MAX_TILT),
+                start_tilt,
                 end_tilt,
                 clearance: SWING_CLEARANCE,
+                starts_in_air: from.is_some(),
                 spacing: debug.profile.spacing,
                 foot_half: super::landing::foot_box_half_extents(config),
             })
         });
         let foot = &mut self.feet[f];
         foot.lift_remaining = r;
+        foot.swing_clock = 0.0;
+        foot.plan_run_weight = input.run_weight;
+        foot.replan_left = 0.0;
         match result {
             Ok(plan) => {
                 SwingPlan::store(&mut debug.plan, &plan);
@@ -1328,6 +1434,27 @@ impl FootIk {
             }
         }
     }
+}
+
+/// Where a swing planned again mid-air starts: the ground and tilt its plan had eased to.
+#[derive(Clone, Copy, Debug)]
+struct SwingStart {
+    sole: f32,
+    tilt: Quat,
+}
+
+/// Whether the swing under way no longer follows its plan: the blend's time to landing
+/// (`left`, real seconds) strayed from the plan's, or the run weight moved far from the
+/// plan's, with time enough left to reach a new landing.
+#[inline]
+fn needs_replan(foot: &FootState, left: f32, run_weight: f32) -> bool {
+    if left < REPLAN_MIN_LEFT {
+        return false;
+    }
+    let expected = foot.lift_remaining - foot.swing_clock;
+    let drift = (left - expected).abs();
+    drift > (REPLAN_DRIFT * foot.lift_remaining).max(REPLAN_DRIFT_MIN)
+        || (run_weight - foot.plan_run_weight).abs() > REPLAN_RUN_WEIGHT
 }
 
 /// Real seconds until landing from each clip's own remaining swing time (see `update`), and

@@ -27,6 +27,9 @@ pub struct SwingPlan {
     pub end_sole: f32,
     /// Clearance kept above the hull, metres.
     pub clearance: f32,
+    /// Whether the swing starts in the air (planned again mid-swing, when the blend changed):
+    /// then the clearance is kept from its start instead of fading in from the ground.
+    pub starts_in_air: bool,
     /// Half extents of the foot box (x width, y height, z length), metres.
     pub foot_half: Vec3,
     /// Distance between transition samples, metres: between two samples the foot box can cover
@@ -59,6 +62,7 @@ impl SwingPlan {
             start_sole,
             end_sole,
             clearance,
+            starts_in_air,
             foot_half,
             spacing,
             landing,
@@ -69,7 +73,8 @@ impl SwingPlan {
             (start_tilt, end_tilt, start, direction, distance);
         (d.start_sole, d.end_sole, d.clearance, d.foot_half) =
             (start_sole, end_sole, clearance, foot_half);
-        (d.spacing, d.landing, d.duration) = (spacing, landing, duration);
+        (d.spacing, d.landing, d.duration, d.starts_in_air) =
+            (spacing, landing, duration, starts_in_air);
         d.hull.assign(hull);
     }
 
@@ -100,8 +105,10 @@ impl SwingPlan {
         let Some(h) = self.hull.max_over(s - self.spacing, s + self.spacing) else {
             return (target, tilt);
         };
-        // The clearance fades in and out at the ends so lift-off and landing stay on the ground.
-        let fade = smootherstep((u * 8.0).min((1.0 - u) * 8.0).clamp(0.0, 1.0));
+        // The clearance fades in and out at the ends so lift-off and landing stay on the ground
+        // (a swing planned again mid-air keeps it from its start, where the foot already is).
+        let rise = if self.starts_in_air { 1.0 } else { u * 8.0 };
+        let fade = smootherstep(rise.min((1.0 - u) * 8.0).clamp(0.0, 1.0));
         let need = h + self.clearance * fade;
         // No corner of the box can hang lower than its diagonal below the sole: far above the
         // path, nothing to check.
@@ -170,6 +177,7 @@ mod tests {
             start_sole: 0.0,
             end_sole: 0.1,
             clearance: 0.02,
+            starts_in_air: false,
             foot_half: Vec3::new(0.06, 0.05, 0.13),
             spacing: 0.1,
             landing: Vec3::new(0.0, landing, 1.0),
