@@ -53,6 +53,7 @@ use bevy_ecs::prelude::*;
 use bevy_transform::TransformSystems;
 use predict_core::config::PredictConfig;
 use predict_core::glam::Vec3;
+pub use predict_core::predict::TrajectoryPoint;
 
 #[cfg(feature = "avian")]
 pub use avian::{AvianGround, AvianTerrain};
@@ -80,6 +81,9 @@ pub enum RootSource {
     Velocity,
     /// Along the playing clips' own root motion (for characters moved by root motion).
     RootMotion,
+    /// Along the character's [`CharacterTrajectory`] (a gameplay or motion-matching
+    /// trajectory the game sets); on at the velocity while it has no point.
+    Trajectory,
 }
 
 /// A character whose feet the plugin places.
@@ -129,6 +133,18 @@ pub struct CharacterMotion {
     pub velocity: Vec3,
     /// Rate of turn about +Y, radians per second.
     pub yaw_rate: f32,
+}
+
+/// Where the game will move the character: its future trajectory, as a gameplay system or
+/// motion matching plans it, read when [`FootIkCharacter::root_source`] is
+/// [`RootSource::Trajectory`]. Set it each frame, before `PostUpdate`.
+#[derive(Component, Clone, Debug, Default, PartialEq)]
+pub struct CharacterTrajectory {
+    /// Points ahead, in increasing time: `time` seconds from this frame, `position` the
+    /// character entity's translation then (world space), `yaw` its rotation about +Y then
+    /// (radians, 0 for the identity rotation, as `Transform::rotation`'s yaw), whichever way
+    /// its model faces.
+    pub points: Vec<TrajectoryPoint>,
 }
 
 /// The plugin's systems, in `PostUpdate`.

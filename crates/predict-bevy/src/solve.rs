@@ -16,12 +16,16 @@ use predict_core::curve::{Key, Vec3Curve};
 use predict_core::glam::{Quat, Vec3};
 use predict_core::ik::{TwoBone, solve_two_bone};
 use predict_core::phase::{MAX_FEET, PhaseCurves};
-use predict_core::predict::{ClipTimes, FootIk, FrameInput, LegPose, RootPrediction, SolveError};
+use predict_core::predict::{
+    ClipTimes, FootIk, FrameInput, LegPose, RootPrediction, SolveError, TrajectoryPoint,
+};
 use predict_core::terrain::Terrain;
 
 use crate::ground::GroundTerrain;
 use crate::rig::{FootIkRig, LegChain};
-use crate::{BakedClip, CharacterMotion, FootIkCharacter, ModelForward, RootSource};
+use crate::{
+    BakedClip, CharacterMotion, CharacterTrajectory, FootIkCharacter, ModelForward, RootSource,
+};
 
 /// A character's solver and what the plugin knows of its skeleton, added by the plugin to
 /// every [`FootIkCharacter`] once its animation player and joints are found. Read it for the
@@ -49,6 +53,8 @@ pub struct FootIkSolver {
     restoring: bool,
     error: Option<SolveError>,
     solved: bool,
+    /// The character's trajectory in the model's yaw, this frame (kept: it grows once).
+    trajectory: Vec<TrajectoryPoint>,
 }
 
 /// The joints' new local transforms, written by [`pose_joints`], each with the animated value
@@ -366,6 +372,7 @@ fn make_solver(
         restoring: false,
         error: None,
         solved: false,
+        trajectory: Vec::new(),
     })
 }
 
@@ -381,6 +388,7 @@ pub(crate) type Characters<'w, 's> = Query<
         &'static mut FootIkSolver,
         &'static Transform,
         Option<&'static CharacterMotion>,
+        Option<&'static CharacterTrajectory>,
     ),
 >;
 
@@ -432,9 +440,8 @@ pub(crate) fn solve_all<T: Terrain + Sync + ?Sized>(
     terrain: Option<&T>,
 ) {
     let dt = shared.time.delta_secs();
-    characters
-        .par_iter_mut()
-        .for_each(|(entity, character, mut solver, root, motion)| {
+    characters.par_iter_mut().for_each(
+        |(entity, character, mut solver, root, motion, trajectory)| {
             let solver = &mut *solver;
             solver.solved = false;
             let Some(terrain) = terrain else {
@@ -446,10 +453,12 @@ pub(crate) fn solve_all<T: Terrain + Sync + ?Sized>(
                 character,
                 root,
                 motion,
+                trajectory,
                 dt,
             };
             solver.solve(&frame, shared, terrain);
-        });
+        },
+    );
 }
 
 struct Frame<'a> {
@@ -457,6 +466,7 @@ struct Frame<'a> {
     character: &'a FootIkCharacter,
     root: &'a Transform,
     motion: Option<&'a CharacterMotion>,
+    trajectory: Option<&'a CharacterTrajectory>,
     dt: f32,
 }
 
@@ -486,6 +496,7 @@ impl FootIkSolver {
             character,
             root,
             motion,
+            trajectory,
             dt,
         } = *frame;
         let n = self.rig.legs.len();
@@ -595,6 +606,20 @@ impl FootIkSolver {
             root_prediction: match character.root_source {
                 RootSource::Velocity => RootPrediction::Velocity,
                 RootSource::RootMotion => RootPrediction::RootMotion,
+                RootSource::Trajectory => match trajectory {
+                    Some(t) if !t.points.is_empty() => {
+                        // The entity's yaw to the model's (which way it faces).
+                        let turn = yaw_of(fix);
+                        self.trajectory.clear();
+                        self.trajectory
+                            .extend(t.points.iter().map(|p| TrajectoryPoint {
+                                yaw: p.yaw + turn,
+                                ..*p
+                            }));
+                        RootPrediction::Trajectory(&self.trajectory)
+                    }
+                    _ => RootPrediction::Velocity,
+                },
             },
         };
         let targets = match self.ik.update(&input, terrain, &self.config) {

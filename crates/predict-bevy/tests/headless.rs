@@ -293,21 +293,11 @@ fn reference_landings(walked: &Walked) -> Vec<[Option<Vec3>; 2]> {
 
 /// The quality goals on the recorded run: no swing collision, at most 5 mm penetration.
 fn check_quality(name: &str, walked: &Walked) {
-    check_quality_outside(name, walked, None);
-}
-
-/// [`check_quality`] on the frames outside `skip` (seconds), when given.
-fn check_quality_outside(name: &str, walked: &Walked, skip: Option<(f32, f32)>) {
     let recorded = &walked.recorded;
     assert!(recorded.len() > 200, "{} frames solved", recorded.len());
-    let kept = |t: f32| skip.is_none_or(|(a, b)| t < a || t >= b);
     let run = Run {
         fps: FPS as u32,
-        frames: recorded
-            .iter()
-            .filter(|r| kept(r.frame.time))
-            .map(|r| r.frame)
-            .collect(),
+        frames: recorded.iter().map(|r| r.frame).collect(),
         prediction_queries: 0,
         reactive_traces: 0,
     };
@@ -361,14 +351,7 @@ fn compare_landings(
 fn check(scene: &Scene, schedule: Schedule) {
     let walked = walk_over(scene, schedule, Ground::Mesh, 6.0);
     let name = format!("{} {schedule:?}", scene.name);
-    match schedule {
-        // The swings the cross-fade overtakes keep the landing planned at their lift-off, which
-        // the run's shorter swing no longer reaches (on these stairs: 172 mm, 14 swing-collision
-        // frames between 2.0 and 2.6 s; predict-eval's `stairs_up_15cm_walk_to_run` shows the
-        // same, BENCHMARKS.md): the goals hold on the walk before and the run after them.
-        Schedule::WalkToRun { at } => check_quality_outside(&name, &walked, Some((at, at + 1.2))),
-        _ => check_quality(&name, &walked),
-    }
+    check_quality(&name, &walked);
     let reference = reference_landings(&walked);
     let got: Vec<&Recorded> = walked.recorded.iter().collect();
     let (n, worst) = compare_landings(&name, &got, &reference, 0.01);
@@ -394,7 +377,8 @@ fn walks_over_bumps_driven_by_bevys_animation_player() {
 }
 
 /// Walk, then run, in one run: the player's two animations cross-fade at 2 s, each at its own
-/// time and weight, over the stairs.
+/// time, speed and weight, over the stairs (the swings the cross-fade overtakes are planned
+/// again as it goes).
 #[test]
 fn walks_then_runs_over_stairs_in_one_run() {
     check(&scenes::stairs(15, true), Schedule::WalkToRun { at: 2.0 });
@@ -406,16 +390,12 @@ fn walks_then_runs_over_stairs_in_one_run() {
 fn avian_ground_gives_the_mesh_grounds_landings() {
     for (scene, schedule) in [
         (scenes::stairs(15, true), Schedule::Walk),
-        (scenes::bumps(5, 0.6, 1), Schedule::WalkToRun { at: 2.0 }),
+        (scenes::bumps(5, 0.6, 1), Schedule::Walk),
     ] {
         let name = format!("{} {schedule:?} on avian", scene.name);
         let mesh = walk_over(&scene, schedule, Ground::Mesh, 5.0);
         let avian = walk_over(&scene, schedule, Ground::Avian, 5.0);
-        let skip = match schedule {
-            Schedule::WalkToRun { at } => Some((at, at + 1.2)),
-            _ => None,
-        };
-        check_quality_outside(&name, &avian, skip);
+        check_quality(&name, &avian);
         // The physics world answers from the first frame, the mesh ground from the second
         // (it is built after the first frame's propagation): the frames both solved, by time.
         let first = mesh.recorded[0].frame.time;
@@ -711,4 +691,92 @@ fn avian_terrain_answers_as_the_triangle_terrain() {
     ));
     let zero = Ray::new(Vec3::ZERO, Vec3::ZERO, 1.0);
     assert_eq!(avian.cast_ray(&zero), Err(TerrainError::ZeroDirection));
+}
+
+/// A character whose `root_source` is `Trajectory` lands its feet where its
+/// `CharacterTrajectory` takes the root: beside another walking the same path by its velocity,
+/// a trajectory 25 cm to the side of the path moves every predicted raw landing 25 cm aside
+#[test]
+fn a_characters_trajectory_places_its_landings() {
+    use predict_bevy::{CharacterTrajectory, RootSource, TrajectoryPoint};
+    let c = Character::generated();
+    let mut app = app();
+    spawn_ground(&mut app, &scenes::flat());
+    let speed = c.walk.root_velocity.z;
+    let mut characters = Vec::new();
+    {
+        let by_velocity = spawn_biped(&mut app, &c);
+        let by_trajectory = spawn_biped(&mut app, &c);
+        for (biped, source) in [
+            (&by_velocity, RootSource::Velocity),
+            (&by_trajectory, RootSource::Trajectory),
+        ] {
+            let mut e = app.world_mut().entity_mut(biped.character);
+            let mut ch = e.get_mut::<FootIkCharacter>().unwrap();
+            ch.root_source = source;
+            e.get_mut::<AnimationPlayer>()
+                .unwrap()
+                .play(biped.walk)
+                .repeat();
+            e.insert(CharacterTrajectory::default());
+        }
+        characters.push((by_velocity.character, by_trajectory.character));
+    }
+    let moved = characters.clone();
+    app.add_systems(
+        Update,
+        move |time: Res<Time>,
+              mut q: Query<(
+            &mut Transform,
+            &mut CharacterMotion,
+            &mut CharacterTrajectory,
+        )>| {
+            let t = time.elapsed_secs();
+            for (a, b) in &moved {
+                for e in [*a, *b] {
+                    let (mut tf, mut motion, mut trajectory) = q.get_mut(e).unwrap();
+                    tf.translation = Vec3::Z * speed * t;
+                    motion.velocity = Vec3::Z * speed;
+                    trajectory.points = (1..=30)
+                        .map(|k| {
+                            let ahead = 0.05 * k as f32;
+                            TrajectoryPoint {
+                                time: ahead,
+                                position: Vec3::new(0.25, 0.0, speed * (t + ahead)),
+                                yaw: 0.0,
+                            }
+                        })
+                        .collect();
+                }
+            }
+        },
+    );
+    let mut compared = 0;
+    for _ in 0..240 {
+        app.update();
+        let world = app.world();
+        for (a, b) in &characters {
+            let (Some(sa), Some(sb)) =
+                (world.get::<FootIkSolver>(*a), world.get::<FootIkSolver>(*b))
+            else {
+                continue;
+            };
+            for f in 0..2 {
+                let (da, db) = (sa.ik().debug()[f], sb.ik().debug()[f]);
+                if !(sa.ik().output().in_swing[f] && sb.ik().output().in_swing[f]) {
+                    continue;
+                }
+                let (Some(la), Some(lb)) = (da.raw_landing, db.raw_landing) else {
+                    continue;
+                };
+                let aside = lb - la;
+                assert!(
+                    (aside.x - 0.25).abs() < 0.02 && aside.z.abs() < 0.02,
+                    "foot {f}: the trajectory moved the landing by {aside}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared > 100, "{compared} swing frames compared");
 }
