@@ -40,18 +40,12 @@ use avian3d::parry::query::PointQuery as _;
 use avian3d::prelude::{
     Collider, Position, Rotation, ShapeCastConfig, ShapeHitData, SpatialQuery, SpatialQueryFilter,
 };
-use bevy_animation::graph::AnimationGraph;
-use bevy_asset::Assets;
 use bevy_ecs::prelude::*;
 use bevy_math::Dir3;
-use bevy_time::Time;
 use predict_core::glam::Vec3;
-use predict_core::terrain::{
-    BoxSweep, HitStatus, ProfileQuery, Ray, RayHit, SweepHit, Terrain, TerrainError,
-};
+use predict_core::terrain::{BoxSweep, HitStatus, Ray, RayHit, SweepHit, Terrain, TerrainError};
 
-use crate::BakedClip;
-use crate::solve::{Characters, Joints, Players, Shared, solve_all};
+use crate::solve::Solving;
 
 /// Places the plugin's feet on avian3d's colliders: insert it as a resource (feature `avian`).
 /// While it is in the world, the [`FootIkGround`](crate::FootIkGround) meshes are not used.
@@ -223,40 +217,16 @@ impl Terrain for AvianTerrain<'_, '_, '_> {
             back_face,
         }))
     }
-
-    fn profile(
-        &self,
-        query: &ProfileQuery,
-        out: &mut [Option<SweepHit>],
-    ) -> Result<(), TerrainError> {
-        query.validate(out.len())?;
-        for (i, o) in out.iter_mut().enumerate().take(query.count) {
-            *o = self.sweep_box(&query.sweep(i))?;
-        }
-        Ok(())
-    }
 }
 
 /// Solves every character, in parallel, on the colliders [`AvianGround`] lets through.
-#[allow(clippy::needless_pass_by_value, clippy::too_many_arguments)] // a Bevy system's parameters
+#[allow(clippy::needless_pass_by_value)] // a Bevy system's parameters
 pub(crate) fn solve_characters_avian(
-    time: Res<Time>,
-    clips: Res<Assets<BakedClip>>,
-    graphs: Res<Assets<AnimationGraph>>,
+    mut solving: Solving,
     ground: Res<AvianGround>,
     spatial: SpatialQuery,
     colliders: AvianColliders,
-    mut characters: Characters,
-    players: Players,
-    joints: Joints,
 ) {
-    let shared = Shared {
-        time: &time,
-        clips: &clips,
-        graphs: &graphs,
-        players: &players,
-        joints: &joints,
-    };
     let terrain = AvianTerrain::new(&spatial, &colliders, &ground.filter);
-    solve_all(&shared, &mut characters, Some(&terrain));
+    solving.solve_all(Some(&terrain));
 }

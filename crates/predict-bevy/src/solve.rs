@@ -7,6 +7,7 @@ use bevy_asset::Assets;
 use bevy_ecs::hierarchy::{ChildOf, Children};
 use bevy_ecs::name::Name;
 use bevy_ecs::prelude::*;
+use bevy_ecs::system::SystemParam;
 use bevy_time::Time;
 use bevy_transform::components::Transform;
 use predict_core::blend::MAX_BLEND_CLIPS;
@@ -410,55 +411,57 @@ pub(crate) struct Shared<'a, 'w, 's> {
     pub(crate) joints: &'a Joints<'w, 's>,
 }
 
-/// Solves every character, in parallel, on the meshes of [`GroundTerrain`]: reads its animation
-/// player and animated legs, updates its solver, and works out its joints' new local
-/// transforms.
-#[allow(clippy::needless_pass_by_value)] // a Bevy system's parameters
-pub(crate) fn solve_characters(
-    time: Res<Time>,
-    clips: Res<Assets<BakedClip>>,
-    graphs: Res<Assets<AnimationGraph>>,
-    ground: Res<GroundTerrain>,
-    mut characters: Characters,
-    players: Players,
-    joints: Joints,
-) {
-    let shared = Shared {
-        time: &time,
-        clips: &clips,
-        graphs: &graphs,
-        players: &players,
-        joints: &joints,
-    };
-    solve_all(&shared, &mut characters, ground.terrain());
+/// The solve systems' parameters but the terrain: the characters and what they read.
+#[derive(SystemParam)]
+pub(crate) struct Solving<'w, 's> {
+    time: Res<'w, Time>,
+    clips: Res<'w, Assets<BakedClip>>,
+    graphs: Res<'w, Assets<AnimationGraph>>,
+    characters: Characters<'w, 's>,
+    players: Players<'w, 's>,
+    joints: Joints<'w, 's>,
 }
 
-/// Every character solved on `terrain` (none yet: each gives its joints back the animation).
-pub(crate) fn solve_all<T: Terrain + Sync + ?Sized>(
-    shared: &Shared<'_, '_, '_>,
-    characters: &mut Characters,
-    terrain: Option<&T>,
-) {
-    let dt = shared.time.delta_secs();
-    characters.par_iter_mut().for_each(
-        |(entity, character, mut solver, root, motion, trajectory)| {
-            let solver = &mut *solver;
-            solver.solved = false;
-            let Some(terrain) = terrain else {
-                solver.restore();
-                return;
-            };
-            let frame = Frame {
-                entity,
-                character,
-                root,
-                motion,
-                trajectory,
-                dt,
-            };
-            solver.solve(&frame, shared, terrain);
-        },
-    );
+impl Solving<'_, '_> {
+    /// Every character solved on `terrain`, in parallel (none yet: each gives its joints back
+    /// the animation): its animation player and animated legs read, its solver updated, its
+    /// joints' new local transforms worked out.
+    pub(crate) fn solve_all<T: Terrain + Sync + ?Sized>(&mut self, terrain: Option<&T>) {
+        let shared = Shared {
+            time: &self.time,
+            clips: &self.clips,
+            graphs: &self.graphs,
+            players: &self.players,
+            joints: &self.joints,
+        };
+        let shared = &shared;
+        let dt = shared.time.delta_secs();
+        self.characters.par_iter_mut().for_each(
+            |(entity, character, mut solver, root, motion, trajectory)| {
+                let solver = &mut *solver;
+                solver.solved = false;
+                let Some(terrain) = terrain else {
+                    solver.restore();
+                    return;
+                };
+                let frame = Frame {
+                    entity,
+                    character,
+                    root,
+                    motion,
+                    trajectory,
+                    dt,
+                };
+                solver.solve(&frame, shared, terrain);
+            },
+        );
+    }
+}
+
+/// Solves every character on the meshes of [`GroundTerrain`].
+#[allow(clippy::needless_pass_by_value)] // a Bevy system's parameters
+pub(crate) fn solve_characters(mut solving: Solving, ground: Res<GroundTerrain>) {
+    solving.solve_all(ground.terrain());
 }
 
 struct Frame<'a> {

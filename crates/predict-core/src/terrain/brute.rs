@@ -6,7 +6,7 @@ use glam::Vec3;
 
 use super::mesh::{Mesh, PreparedRay, PreparedSweep};
 use super::narrow::LocalHit;
-use super::query::{BoxSweep, ProfileHit, ProfileQuery, Ray, RayHit, SweepHit};
+use super::query::{BoxSweep, ProfileHit, Ray, RayHit, SweepHit};
 use super::{Terrain, TerrainError};
 
 /// Triangles without any acceleration structure. Slow, simple and exact: the oracle that the
@@ -76,17 +76,5 @@ impl Terrain for BruteForceTerrain {
             &mut best,
         );
         Ok(best.map(|(d, back, tri)| q.hit(&self.mesh, d, back, tri)))
-    }
-
-    fn profile(
-        &self,
-        query: &ProfileQuery,
-        out: &mut [Option<SweepHit>],
-    ) -> Result<(), TerrainError> {
-        query.validate(out.len())?;
-        for (i, o) in out.iter_mut().enumerate().take(query.count) {
-            *o = self.sweep_box(&query.sweep(i))?;
-        }
-        Ok(())
     }
 }

@@ -15,8 +15,9 @@
 //! lowest index in the terrain's own order, whatever order its traversal meets them in: a
 //! [`TriangleTerrain`] gives exactly what testing every triangle gives.
 //!
-//! A terrain of the game's own (a physics engine's scene queries) implements [`Terrain`]'s three
-//! required queries; the batched ones have defaults that ask those.
+//! A terrain of the game's own (a physics engine's scene queries) implements [`Terrain`]'s two
+//! required queries, [`Terrain::sweep_box`] and [`Terrain::cast_ray`]; the batched ones have
+//! defaults that ask those.
 //!
 //! ```
 //! use predict_core::glam::Vec3;
@@ -128,7 +129,8 @@ pub trait Terrain {
     fn cast_ray(&self, ray: &Ray) -> Result<Option<RayHit>, TerrainError>;
 
     /// The downward sweeps of `query.count` foot boxes spaced evenly from `query.start` to
-    /// `query.end` (both included), in one traversal; hit `i` goes to `out[i]`.
+    /// `query.end` (both included), each [`ProfileQuery::sweep`]; hit `i` goes to `out[i]`.
+    /// The default sweeps them one by one; a terrain may answer them in one traversal.
     ///
     /// # Errors
     /// [`TerrainError`] for a bad query, or `out` shorter than `query.count`.
@@ -136,7 +138,13 @@ pub trait Terrain {
         &self,
         query: &ProfileQuery,
         out: &mut [Option<SweepHit>],
-    ) -> Result<(), TerrainError>;
+    ) -> Result<(), TerrainError> {
+        query.validate(out.len())?;
+        for (i, o) in out.iter_mut().enumerate().take(query.count) {
+            *o = self.sweep_box(&query.sweep(i))?;
+        }
+        Ok(())
+    }
 
     /// Rays straight down (−Y) from each of `origins`, `max_distance` long, in one traversal:
     /// what [`cast_ray`](Self::cast_ray) gives for each, into `out[i]`. The default casts them
